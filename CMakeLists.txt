@@ -1,0 +1,113 @@
+# msk — musculoskeletal motor control pipeline.
+# Layout conventions (so independent rooms never edit a shared list):
+#   pipeline/**/*.cpp, runners/*.cpp      -> static library msk (libmsk)
+#   stages/msk-<name>/*.cpp               -> executable build/bin/msk-<name>
+#   tests/{unit,integration,regression}/*_test.cpp -> one gtest binary each, ctest label = folder
+#   bench/*_bench.cpp                     -> one Google Benchmark binary each (build/bench/)
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because find_package(HDF5 COMPONENTS C CXX) needs it.
+project(msk VERSION 0.1.0 LANGUAGES C CXX)
+
+# Simbody 3.7 headers do not compile as C++20 (ambiguous operator==).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Debian's Simbody 3.7 is built without NDEBUG; a TU that includes Simbody with
+# NDEBUG defined crashes in realizeTopology (object layouts differ). CMake's
+# stock Release/RelWithDebInfo/MinSizeRel flags add -DNDEBUG, so every
+# configuration's flags are replaced here. Eigen's asserts are dropped with
+# EIGEN_NO_DEBUG instead. pipeline/model/simbody_guard.h turns a violation into
+# a compile error.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Optimized CACHE STRING "Build type (flags never define NDEBUG)" FORCE)
+endif()
+set(MSK_OPT_FLAGS "-O2 -DEIGEN_NO_DEBUG")
+foreach(cfg OPTIMIZED RELEASE RELWITHDEBINFO MINSIZEREL)
+  set(CMAKE_CXX_FLAGS_${cfg} "${MSK_OPT_FLAGS}" CACHE STRING "" FORCE)
+  set(CMAKE_C_FLAGS_${cfg} "${MSK_OPT_FLAGS}" CACHE STRING "" FORCE)
+endforeach()
+set(CMAKE_CXX_FLAGS_DEBUG "-O0 -g" CACHE STRING "" FORCE)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(Simbody REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(valijson REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+# Version string stamped into artefacts (created_by) and --version.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE MSK_GIT_DESCRIBE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT MSK_GIT_DESCRIBE)
+  set(MSK_GIT_DESCRIBE "unknown")
+endif()
+
+# ---------------------------------------------------------------- libmsk
+file(GLOB_RECURSE MSK_LIB_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/runners/*.cpp)
+add_library(msk STATIC ${MSK_LIB_SOURCES})
+target_include_directories(msk PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(msk PUBLIC
+  MSK_VERSION="${PROJECT_VERSION}" MSK_GIT_DESCRIBE="${MSK_GIT_DESCRIBE}"
+  MSK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
+target_link_libraries(msk PUBLIC
+  Eigen3::Eigen Ceres::ceres SimTKsimbody SimTKmath SimTKcommon
+  TBB::tbb nlohmann_json::nlohmann_json valijson OpenSSL::Crypto
+  ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} Threads::Threads)
+
+# ---------------------------------------------------------------- stages
+file(GLOB MSK_STAGE_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stages/msk-*)
+set(MSK_STAGE_TARGETS "")
+foreach(dir ${MSK_STAGE_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(exe ${dir} NAME)
+    file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(srcs)
+      add_executable(${exe} ${srcs})
+      target_link_libraries(${exe} PRIVATE msk CLI11::CLI11)
+      list(APPEND MSK_STAGE_TARGETS ${exe})
+    endif()
+  endif()
+endforeach()
+
+# ---------------------------------------------------------------- tests
+enable_testing()
+include(GoogleTest)
+foreach(label unit integration regression)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${label}/*_test.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    set(tgt ${label}_${name})
+    add_executable(${tgt} ${src})
+    set_target_properties(${tgt} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    target_link_libraries(${tgt} PRIVATE msk GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${tgt} PRIVATE MSK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    if(MSK_STAGE_TARGETS)
+      add_dependencies(${tgt} ${MSK_STAGE_TARGETS})
+    endif()
+    gtest_discover_tests(${tgt} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  endforeach()
+endforeach()
+
+# ---------------------------------------------------------------- benchmarks
+file(GLOB MSK_BENCHES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cpp)
+foreach(src ${MSK_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  target_link_libraries(${name} PRIVATE msk benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE MSK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+endforeach()
