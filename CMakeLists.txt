@@ -55,17 +55,59 @@ if(NOT MSK_GIT_DESCRIBE)
 endif()
 
 # ---------------------------------------------------------------- libmsk
-file(GLOB_RECURSE MSK_LIB_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/pipeline/*.cpp ${CMAKE_SOURCE_DIR}/runners/*.cpp)
-add_library(msk STATIC ${MSK_LIB_SOURCES})
-target_include_directories(msk PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(msk PUBLIC
-  MSK_VERSION="${PROJECT_VERSION}" MSK_GIT_DESCRIBE="${MSK_GIT_DESCRIBE}"
-  MSK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
-target_link_libraries(msk PUBLIC
-  Eigen3::Eigen Ceres::ceres SimTKsimbody SimTKmath SimTKcommon
-  TBB::tbb nlohmann_json::nlohmann_json valijson OpenSSL::Crypto
-  ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} Threads::Threads)
+# One static library per room (DESIGN.md §2), linked along the allowed
+# dependencies; `msk` is all of them. A test named <room>_*_test.cpp links only
+# its room, so a half-finished file in another room does not break it.
+set(MSK_ROOMS core io model kinematics control synergy sim runners)
+set(MSK_DEPS_core "")
+set(MSK_DEPS_io core)
+set(MSK_DEPS_model core)
+set(MSK_DEPS_kinematics model)
+set(MSK_DEPS_control model kinematics)
+set(MSK_DEPS_synergy core)
+set(MSK_DEPS_sim model control)
+set(MSK_DEPS_runners core io)
+add_library(msk INTERFACE)
+foreach(room ${MSK_ROOMS})
+  if(room STREQUAL "runners")
+    file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runners/*.cpp)
+  else()
+    file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/pipeline/${room}/*.cpp)
+  endif()
+  if(srcs)
+    add_library(msk_${room} STATIC ${srcs})
+  else()
+    add_library(msk_${room} INTERFACE)
+  endif()
+  get_target_property(kind msk_${room} TYPE)
+  if(kind STREQUAL "INTERFACE_LIBRARY")
+    set(vis INTERFACE)
+  else()
+    set(vis PUBLIC)
+  endif()
+  target_include_directories(msk_${room} ${vis} ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+  target_compile_definitions(msk_${room} ${vis}
+    MSK_VERSION="${PROJECT_VERSION}" MSK_GIT_DESCRIBE="${MSK_GIT_DESCRIBE}"
+    MSK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
+  target_link_libraries(msk_${room} ${vis}
+    Eigen3::Eigen Ceres::ceres SimTKsimbody SimTKmath SimTKcommon
+    TBB::tbb nlohmann_json::nlohmann_json valijson OpenSSL::Crypto
+    ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} Threads::Threads)
+  foreach(dep ${MSK_DEPS_${room}})
+    target_link_libraries(msk_${room} ${vis} msk_${dep})
+  endforeach()
+  target_link_libraries(msk INTERFACE msk_${room})
+endforeach()
+
+# Shared command-line plumbing of the stages (CLI11 lives only here and in stages/).
+file(GLOB MSK_STAGE_COMMON CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stages/common/*.cpp)
+if(MSK_STAGE_COMMON)
+  add_library(msk_stage_common STATIC ${MSK_STAGE_COMMON})
+  target_link_libraries(msk_stage_common PUBLIC msk CLI11::CLI11)
+else()
+  add_library(msk_stage_common INTERFACE)
+  target_link_libraries(msk_stage_common INTERFACE msk CLI11::CLI11)
+endif()
 
 # ---------------------------------------------------------------- stages
 file(GLOB MSK_STAGE_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stages/msk-*)
@@ -76,7 +118,7 @@ foreach(dir ${MSK_STAGE_DIRS})
     file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(srcs)
       add_executable(${exe} ${srcs})
-      target_link_libraries(${exe} PRIVATE msk CLI11::CLI11)
+      target_link_libraries(${exe} PRIVATE msk_stage_common)
       list(APPEND MSK_STAGE_TARGETS ${exe})
     endif()
   endif()
@@ -92,7 +134,12 @@ foreach(label unit integration regression)
     set(tgt ${label}_${name})
     add_executable(${tgt} ${src})
     set_target_properties(${tgt} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-    target_link_libraries(${tgt} PRIVATE msk GTest::gtest GTest::gtest_main)
+    string(REGEX MATCH "^[a-z]+" prefix ${name})
+    if(label STREQUAL "unit" AND prefix IN_LIST MSK_ROOMS)
+      target_link_libraries(${tgt} PRIVATE msk_${prefix} GTest::gtest GTest::gtest_main)
+    else()
+      target_link_libraries(${tgt} PRIVATE msk_stage_common GTest::gtest GTest::gtest_main)
+    endif()
     target_compile_definitions(${tgt} PRIVATE MSK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
     if(MSK_STAGE_TARGETS)
       add_dependencies(${tgt} ${MSK_STAGE_TARGETS})
