@@ -11,9 +11,12 @@ std::string FormatInputMessage(const std::string& file, const std::string& field
 }
 
 InputError::InputError(std::string file, std::string field, const std::string& what)
-    : Error(FormatInputMessage(file, field, what)), file_(std::move(file)), field_(std::move(field)) {}
+    : Error(FormatInputMessage(file, field, what)),
+      file_(std::move(file)),
+      field_(std::move(field)),
+      detail_(what) {}
 
-InputError::InputError(const std::string& message) : Error(message) {}
+InputError::InputError(const std::string& message) : Error(message), detail_(message) {}
 
 void FailInvariant(const char* condition, const char* file, int line, const std::string& message) {
   throw InternalError(std::string("internal error: ") + file + ":" + std::to_string(line) +

@@ -36,9 +36,11 @@ class InputError : public Error {
   ExitCode exit_code() const override { return ExitCode::kBadInput; }
   const std::string& file() const { return file_; }
   const std::string& field() const { return field_; }
+  // The message without the "file: field: " prefix.
+  const std::string& detail() const { return detail_; }
 
  private:
-  std::string file_, field_;
+  std::string file_, field_, detail_;
 };
 
 class NumericalError : public Error {

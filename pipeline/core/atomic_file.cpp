@@ -1,0 +1,86 @@
+#include "pipeline/core/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/core/error.h"
+
+namespace msk {
+namespace fs = std::filesystem;
+
+std::string TemporarySibling(const std::string& target) {
+  return target + ".tmp." + std::to_string(::getpid());
+}
+
+void FsyncFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw InternalError("cannot open " + path + " to fsync: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw InternalError("fsync failed on " + path + ": " + std::strerror(errno));
+}
+
+void FsyncParentDirectory(const std::string& path) {
+  fs::path parent = fs::absolute(fs::path(path)).parent_path();
+  const int fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return;  // not fatal: some file systems refuse directory fds
+  ::fsync(fd);
+  ::close(fd);
+}
+
+void AtomicRename(const std::string& from, const std::string& to) {
+  if (std::rename(from.c_str(), to.c_str()) != 0)
+    throw InternalError("cannot rename " + from + " to " + to + ": " + std::strerror(errno));
+  FsyncParentDirectory(to);
+}
+
+void EnsureParentDirectory(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) return;
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError(path, "", "cannot create output directory " + parent.string() + ": " + ec.message());
+}
+
+void WriteFileAtomically(const std::string& target, const std::function<void(const std::string&)>& write) {
+  EnsureParentDirectory(target);
+  const std::string tmp = TemporarySibling(target);
+  try {
+    write(tmp);
+    FsyncFile(tmp);
+    AtomicRename(tmp, target);
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+}
+
+void WriteTextAtomically(const std::string& target, const std::string& text) {
+  WriteFileAtomically(target, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(target, "", "cannot write output file");
+    out << text;
+    out.close();
+    if (!out) throw InputError(target, "", "write failed (disk full?)");
+  });
+}
+
+void RemoveStaleTemporaries(const std::string& target) {
+  const fs::path t(target);
+  const fs::path dir = t.parent_path().empty() ? fs::path(".") : t.parent_path();
+  const std::string prefix = t.filename().string() + ".tmp.";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) == 0) fs::remove(entry.path(), ec);
+  }
+}
+
+}  // namespace msk

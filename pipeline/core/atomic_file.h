@@ -1,0 +1,35 @@
+// Crash-safe file replacement (DESIGN.md §3): content is written to a
+// temporary sibling, fsync'ed, renamed over the target, and the directory is
+// fsync'ed, so a reader sees either the old file, the new file, or nothing —
+// never half a file, even after SIGKILL or power loss.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace msk {
+
+// Temporary name used while writing `target`: "<target>.tmp.<pid>".
+std::string TemporarySibling(const std::string& target);
+
+// fsync a file / the directory containing `path`. Errors → InternalError.
+void FsyncFile(const std::string& path);
+void FsyncParentDirectory(const std::string& path);
+
+// Atomic rename (same file system) + directory fsync.
+void AtomicRename(const std::string& from, const std::string& to);
+
+// Calls write(tmp_path) to produce the content at a temporary sibling, then
+// fsyncs and renames it to `target`. On exception the temporary is removed.
+void WriteFileAtomically(const std::string& target, const std::function<void(const std::string&)>& write);
+
+// Writes `text` to `target` atomically.
+void WriteTextAtomically(const std::string& target, const std::string& text);
+
+// Removes stale "<target>.tmp.*" siblings left by killed writers.
+void RemoveStaleTemporaries(const std::string& target);
+
+// Creates the parent directory of `path` if needed.
+void EnsureParentDirectory(const std::string& path);
+
+}  // namespace msk

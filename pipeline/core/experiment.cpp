@@ -1,0 +1,129 @@
+#include "pipeline/core/experiment.h"
+
+#include <cmath>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/json_config.h"
+
+namespace msk {
+namespace {
+
+constexpr double kMm = 1e-3;
+constexpr double kDeg = M_PI / 180.0;
+
+StageGains Gains(const nlohmann::json& j) {
+  StageGains g;
+  g.K_fb = j.at("K_fb");
+  g.D_fb = j.at("D_fb");
+  g.K_ff = j.at("K_ff");
+  g.D_ff = j.at("D_ff");
+  g.alpha = j.at("alpha");
+  g.duration = j.at("duration_s");
+  return g;
+}
+
+}  // namespace
+
+nlohmann::json Experiment::section(const std::string& pointer) const {
+  return json.at(nlohmann::json::json_pointer(pointer));
+}
+
+const Condition& Experiment::condition(const std::string& name) const {
+  for (const auto& c : conditions)
+    if (c.name == name) return c;
+  throw InputError(file, "/conditions", "no condition \"" + name + "\" in this experiment");
+}
+
+Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file) {
+  ValidateJson(doc, "experiment", file);
+  Experiment e;
+  e.file = file;
+  e.json = doc;
+  e.name = doc.at("name");
+  e.description = doc.at("description");
+  e.seed = doc.at("seed").get<std::uint64_t>();
+  e.controller_rate = doc.at("/controller/rate_hz"_json_pointer);
+  for (int i = 0; i < 3; ++i) {
+    e.initial_position[i] = doc.at("/initial_state/position_mm"_json_pointer)[i].get<double>() * kMm;
+    e.initial_orientation[i] = doc.at("/initial_state/orientation_deg"_json_pointer)[i].get<double>() * kDeg;
+  }
+  const auto& task = doc.at("task");
+  e.clearance = task.at("clearance_mm").get<double>() * kMm;
+  e.mu_static = task.at("/friction/static"_json_pointer);
+  e.mu_dynamic = task.at("/friction/dynamic"_json_pointer);
+  e.mu_viscous = task.at("/friction/viscous"_json_pointer);
+  e.success_depth = task.at("success_depth_mm").get<double>() * kMm;
+  const auto& mv = doc.at("movements");
+  e.approach_speed = mv.at("/approach/speed_mm_per_s"_json_pointer).get<double>() * kMm;
+  e.approach_stop_above_contact = mv.at("/approach/stop_above_contact_mm"_json_pointer).get<double>() * kMm;
+  e.theta_x = {mv.at("/theta_x/amplitude_deg"_json_pointer).get<double>() * kDeg,
+               mv.at("/theta_x/duration_s"_json_pointer).get<double>()};
+  e.theta_y = {mv.at("/theta_y/amplitude_deg"_json_pointer).get<double>() * kDeg,
+               mv.at("/theta_y/duration_s"_json_pointer).get<double>()};
+  const auto& ik = mv.at("inverse_kinematics");
+  e.ik.position_weight = ik.at("position_weight_per_m");
+  e.ik.orientation_weight = ik.at("orientation_weight_per_rad");
+  e.ik.smoothness_weight = ik.at("smoothness_weight");
+  e.ik.max_iterations = ik.at("max_iterations");
+  e.ik.max_position_residual = ik.at("max_position_residual_mm").get<double>() * kMm;
+  e.ik.max_orientation_residual = ik.at("max_orientation_residual_deg").get<double>() * kDeg;
+  const auto& cmc = doc.at("cmc");
+  e.cmc.window = cmc.at("window_s");
+  e.cmc.kp = cmc.at("kp");
+  e.cmc.kv = cmc.at("kv");
+  e.cmc.excitation_min = cmc.at("excitation_bounds")[0];
+  e.cmc.excitation_max = cmc.at("excitation_bounds")[1];
+  e.cmc.reserve_optimal_torque = cmc.at("reserve_optimal_torque_Nm");
+  const auto& syn = doc.at("synergies");
+  e.synergies.per_dof = syn.at("per_dof");
+  if (!syn.at("sparseness").is_null()) e.synergies.sparseness = syn.at("sparseness").get<double>();
+  e.synergies.restarts = syn.at("restarts");
+  e.synergies.max_iterations = syn.at("max_iterations");
+  e.synergies.tolerance = syn.at("tolerance");
+  e.synergies.window = syn.at("window");
+  e.u_L = doc.at("/excitation_limits/u_L"_json_pointer);
+  e.u_U = doc.at("/excitation_limits/u_U"_json_pointer);
+  e.quantisation_step = doc.at("/feedback/quantisation_step_deg"_json_pointer).get<double>() * kDeg;
+  for (const char* fb : {"high-precision", "low-precision"}) {
+    const auto& g = doc.at("gains").at(fb);
+    e.gains[fb] = {Gains(g.at("settle")), Gains(g.at("rotate"))};
+  }
+  e.insert_duration = doc.at("/insert/duration_s"_json_pointer);
+  e.ilc_trials = doc.at("/ilc/trials"_json_pointer);
+  for (auto it = doc.at("dysfunction_sets").begin(); it != doc.at("dysfunction_sets").end(); ++it)
+    e.dysfunction_sets[std::stoi(it.key())] = it.value().get<std::vector<std::string>>();
+
+  // Cross-field rules.
+  if (!(e.u_L < e.u_U))
+    throw InputError(file, "/excitation_limits", "expected u_L < u_U, got " + std::to_string(e.u_L) + " and " +
+                                                     std::to_string(e.u_U));
+  if (!(e.cmc.excitation_min < e.cmc.excitation_max))
+    throw InputError(file, "/cmc/excitation_bounds", "expected [lower, upper] with lower < upper");
+  if (e.mu_dynamic > e.mu_static)
+    throw InputError(file, "/task/friction/dynamic", "expected dynamic friction <= static friction");
+  for (const auto& [k, muscles] : e.dysfunction_sets)
+    if (static_cast<int>(muscles.size()) != k)
+      throw InputError(file, "/dysfunction_sets/" + std::to_string(k),
+                       "expected " + std::to_string(k) + " muscles, got " + std::to_string(muscles.size()));
+  const auto& conds = doc.at("conditions");
+  for (size_t i = 0; i < conds.size(); ++i) {
+    Condition c;
+    c.name = conds[i];
+    if (c.name == "high-precision" || c.name == "low-precision") {
+      c.feedback = c.name;
+    } else {
+      c.feedback = "high-precision";
+      const int k = std::stoi(c.name.substr(std::string("dysfunction-").size()));
+      if (!e.dysfunction_sets.count(k))
+        throw InputError(file, "/conditions/" + std::to_string(i),
+                         "condition " + c.name + " needs /dysfunction_sets/" + std::to_string(k));
+      c.dysfunctional_muscles = e.dysfunction_sets.at(k);
+    }
+    e.conditions.push_back(c);
+  }
+  return e;
+}
+
+Experiment LoadExperiment(const std::string& path) { return ExperimentFromJson(ReadJsonFile(path), path); }
+
+}  // namespace msk

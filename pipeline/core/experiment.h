@@ -1,0 +1,103 @@
+// The experiment configuration (datasets/experiments/*.json, checked against
+// schemas/experiment.schema.json), as typed values in SI units (m, s, rad).
+// The JSON uses mm/deg/s in key names for people; this struct is what the
+// library uses. Cross-field rules a JSON Schema cannot say (u_L < u_U, the
+// dysfunction set k has k muscles, a condition names a defined set, ...)
+// are checked here with the same "file: /json/pointer: expected ..." errors.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace msk {
+
+struct StageGains {  // one row of METHOD §5's tables
+  double K_fb = 0, D_fb = 0, K_ff = 0, D_ff = 0, alpha = 0;
+  double duration = 0;  // s
+};
+
+struct GainSet {
+  StageGains settle;  // ARIE stage 2
+  StageGains rotate;  // ARIE stage 3
+};
+
+struct BasicMovementConfig {
+  double amplitude = 0;  // rad
+  double duration = 0;   // s
+};
+
+struct InverseKinematicsConfig {
+  double position_weight = 0;     // 1/m
+  double orientation_weight = 0;  // 1/rad
+  double smoothness_weight = 0;
+  int max_iterations = 0;
+  double max_position_residual = 0;     // m
+  double max_orientation_residual = 0;  // rad
+};
+
+struct CmcConfig {
+  double window = 0;  // s
+  double kp = 0, kv = 0;
+  double excitation_min = 0, excitation_max = 1;
+  double reserve_optimal_torque = 0;  // N*m
+};
+
+struct SynergyConfig {
+  int per_dof = 2;
+  std::optional<double> sparseness;  // S_w; nullopt = unconstrained
+  int restarts = 1;
+  int max_iterations = 1;
+  double tolerance = 0;
+  int window = 1;
+};
+
+struct Condition {
+  std::string name;                 // "high-precision", "dysfunction-3"
+  std::string feedback;             // "high-precision" | "low-precision"
+  std::vector<std::string> dysfunctional_muscles;
+};
+
+struct Experiment {
+  std::string file;  // where it was read from
+  std::string name, description;
+  std::uint64_t seed = 0;
+  double controller_rate = 0;  // Hz
+  std::array<double, 3> initial_position{};     // m, hole frame
+  std::array<double, 3> initial_orientation{};  // rad
+  double clearance = 0;  // m
+  double mu_static = 0, mu_dynamic = 0, mu_viscous = 0;
+  double success_depth = 0;  // m
+  double approach_speed = 0;               // m/s
+  double approach_stop_above_contact = 0;  // m
+  BasicMovementConfig theta_x, theta_y;
+  InverseKinematicsConfig ik;
+  CmcConfig cmc;
+  SynergyConfig synergies;
+  double u_L = 0, u_U = 1;
+  double quantisation_step = 0;  // rad
+  std::map<std::string, GainSet> gains;  // "high-precision", "low-precision"
+  double insert_duration = 0;            // s
+  int ilc_trials = 0;
+  std::map<int, std::vector<std::string>> dysfunction_sets;
+  std::vector<Condition> conditions;
+  nlohmann::json json;  // the validated document
+
+  // The JSON of a section ("/cmc"), for provenance and --print-config.
+  nlohmann::json section(const std::string& pointer) const;
+  const Condition& condition(const std::string& name) const;  // InputError if absent
+};
+
+// Reads, validates against the schema, converts to SI and checks
+// cross-field rules. Any violation → InputError(file, pointer, expected).
+Experiment LoadExperiment(const std::string& path);
+
+// Same, from an already-parsed document (`file` labels messages).
+Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file);
+
+}  // namespace msk

@@ -1,0 +1,42 @@
+// msk-inspect FILE: prints an artefact's schema, status, provenance and a
+// per-dataset summary, or checks a JSON config against its schema.
+// --validate: exit 0 when valid, 2 with the reason otherwise.
+#include <iostream>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/inspect.h"
+#include "stages/common/stage_main.h"
+
+int main(int argc, char** argv) {
+  std::string file, schema;
+  bool validate = false, json = false;
+  return msk::stage::Main(
+      argc, argv, {"msk-inspect", "Describe or validate an msk artefact (HDF5) or config (JSON)"},
+      [&](CLI::App& app) {
+        app.add_option("FILE", file, "artefact (.h5) or config (.json)")->required();
+        app.add_flag("--validate", validate, "only check: exit 0 if valid, 2 with the reason otherwise");
+        app.add_option("--schema", schema, "schema name for a JSON file (default: detect)");
+        app.add_flag("--json", json, "print the report as JSON");
+      },
+      [&] {
+        const msk::io::InspectReport report = msk::io::InspectFile(file, schema);
+        if (validate) {
+          if (!report.problems.empty()) {
+            std::string what = "invalid " + (report.schema.empty() ? std::string("file") : report.schema) + ": " +
+                               report.problems.front();
+            for (size_t i = 1; i < report.problems.size(); ++i) what += "\n  " + report.problems[i];
+            throw msk::InputError(file, "", what);
+          }
+          std::cout << file << ": valid " << report.schema << "\n";
+          return;
+        }
+        if (json) {
+          nlohmann::json j = {{"file", report.file}, {"format", report.format}, {"schema", report.schema},
+                              {"summary", report.summary}, {"problems", report.problems},
+                              {"valid", report.problems.empty()}};
+          std::cout << j.dump(2) << "\n";
+        } else {
+          std::cout << msk::io::FormatReport(report);
+        }
+      });
+}
