@@ -120,7 +120,9 @@ Pennation PennationAt(double l, const ThelenParameters& p) {
   g.cos_phi = std::cos(g.phi);
   g.sin_phi = std::sin(g.phi);
   const double h = p.parallelogram_height();
-  g.regular = g.phi > 0.0 && g.phi < p.maximum_pennation_angle;
+  // At l = l_min itself the derivatives are the one-sided ones from above (the
+  // only direction the clamped fiber may move), so l_min counts as regular.
+  g.regular = p.pennation_angle_at_optimal > 0.0 && l >= p.minimum_fiber_length();
   if (g.regular) {
     // cos φ = sqrt(1 − h²/l²); l cos φ = sqrt(l² − h²) so d(l cos φ)/dl = 1/cos φ.
     g.dcos_dl = h * h / (l * l * l * g.cos_phi);
@@ -164,10 +166,20 @@ EquilibriumPoint EvaluateEquilibrium(double a, double l, double mt_length, doubl
   EquilibriumPoint e;
   e.l = l;
   if (va == FiberVelocityAssumption::kShareByStiffness && mt_speed != 0.0) {
-    // Isometric along-tendon fiber stiffness d(F_m cos φ)/d(l cos φ) at f_V = 1.
-    const double fm_iso = f0 * (a * fl + fpe);
-    const double dfm_iso = f0 * (a * dfl + dfpe) / lopt;
-    const double kf = std::max(0.0, (dfm_iso * g.cos_phi + fm_iso * g.dcos_dl) / g.dlat_dl);
+    // Isometric along-tendon fiber stiffness d(F_m cos φ)/d(l cos φ) at f_V = 1,
+    // as a secant over l ± 1e-3·l_opt: unlike the analytic slope (which jumps
+    // with f_PE's slope at l̃ = 1 and with the pennation clamp at l_min) it is
+    // continuous in l, so the residual is too and the bracketed solve converges.
+    auto along_tendon = [&](double x, double* lat) {
+      const double cx = std::cos(PennationAngle(x, p));
+      const double xn = x / lopt;
+      *lat = x * cx;
+      return f0 * (a * ActiveForceLength(xn, p) + PassiveForceLength(xn, p)) * cx;
+    };
+    const double d = 1e-3 * lopt;  // l >= l_min >= 0.01·l_opt, so l − d > 0
+    double lat_p = 0, lat_m = 0;
+    const double fp = along_tendon(l + d, &lat_p), fm_ = along_tendon(l - d, &lat_m);
+    const double kf = std::max(0.0, (fp - fm_) / (lat_p - lat_m));
     // Series springs: the tendon takes the share kf/(kf + kt) of the stretch.
     const double tendon_speed = (kf + kt > 0.0) ? mt_speed * kf / (kf + kt) : mt_speed;
     e.v = (mt_speed - tendon_speed) * g.cos_phi;
