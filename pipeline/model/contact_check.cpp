@@ -1,0 +1,194 @@
+#include "pipeline/model/simbody_guard.h"
+
+#include "pipeline/model/contact_check.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "pipeline/core/error.h"
+#include "pipeline/model/peg_hole_contact.h"
+
+namespace msk {
+namespace {
+
+void Require(bool ok, const char* field, const char* what, double value) {
+  if (ok && std::isfinite(value)) return;
+  std::ostringstream s;
+  s << "expected " << what << ", got " << value;
+  throw InputError("", std::string("contact_check/") + field, s.str());
+}
+
+// Highest bottom-face-centre height at which the peg, moved straight down at
+// (x, y) with orientation R_HP, first touches the hole; NaN if it never does
+// above z_min. The hole occupies z <= 0, so no contact exists while the
+// lowest rim point (at z - r sin(tilt)) is above the top surface.
+double FirstContactHeight(const PegHoleGeometry& g, const ContactParameters& prm,
+                          const Eigen::Matrix3d& R_HP, double x, double y, double z_min) {
+  const Eigen::Vector3d a = R_HP.col(2);
+  const double z_top = g.peg_radius * std::hypot(a.x(), a.y()) + 1e-6;
+  auto touching = [&](double z) {
+    return !FindPegHoleContacts(g, prm, R_HP, Eigen::Vector3d(x, y, z)).empty();
+  };
+  const double step = 5e-5;  // far below any feature of the bowl
+  double hi = z_top;
+  for (double z = z_top - step; z > z_min; z -= step) {
+    if (touching(z)) {
+      double lo = z;  // touching at lo, free at hi
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        if (touching(mid)) lo = mid; else hi = mid;
+      }
+      return hi;
+    }
+    hi = z;
+  }
+  return std::nan("");
+}
+
+}  // namespace
+
+void ContactCheckOptions::validate() const {
+  const double kHalfPi = 1.5707963267948966;
+  Require(std::abs(theta_x) < kHalfPi, "theta_x", "|angle| < pi/2 [rad]", theta_x);
+  Require(std::abs(theta_y) < kHalfPi, "theta_y", "|angle| < pi/2 [rad]", theta_y);
+  Require(true, "x", "a finite position [m]", x);
+  Require(true, "y", "a finite position [m]", y);
+  Require(start_height >= 0, "start_height", "a height >= 0 [m]", start_height);
+  Require(peg_mass > 0, "peg_mass", "a mass > 0 [kg]", peg_mass);
+  Require(push_force >= 0, "push_force", "a force >= 0 [N]", push_force);
+  Require(gravity >= 0, "gravity", "an acceleration >= 0 [m/s^2]", gravity);
+  Require(push_force > 0 || gravity > 0, "push_force", "push_force > 0 or gravity > 0",
+          push_force);
+  Require(accuracy > 0 && accuracy < 1, "accuracy", "0 < accuracy < 1", accuracy);
+  Require(max_time > 0, "max_time", "a time > 0 [s]", max_time);
+  Require(rest_velocity > 0, "rest_velocity", "a speed > 0 [m/s]", rest_velocity);
+  Require(rest_duration >= 0, "rest_duration", "a duration >= 0 [s]", rest_duration);
+  Require(check_interval > 0 && check_interval <= max_time, "check_interval",
+          "0 < interval <= max_time [s]", check_interval);
+  Require(drop_in_depth > 0, "drop_in_depth", "a depth > 0 [m]", drop_in_depth);
+}
+
+const char* ToString(ContactCheckResult::Status s) {
+  switch (s) {
+    case ContactCheckResult::Status::kAtRest: return "at-rest";
+    case ContactCheckResult::Status::kDroppedIn: return "dropped-in";
+    case ContactCheckResult::Status::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
+                                   const ContactParameters& params,
+                                   const ContactCheckOptions& opt) {
+  geometry.validate();
+  params.validate();
+  opt.validate();
+  using namespace SimTK;
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  ContactCheckResult res;
+  res.analytic = AnalyticThreePointContact(geometry, opt.theta_x, opt.theta_y);
+
+  // Hole frame = Ground. The peg's body frame is the peg frame P; its
+  // orientation R_HP is fixed by the mobilizer's M frame (X_FM is a pure
+  // translation, so R_GB = R_MB = R_HP) and q is the bottom-face centre in H.
+  PegPose pose0;
+  pose0.theta_x = opt.theta_x;
+  pose0.theta_y = opt.theta_y;
+  const Eigen::Matrix3d R_HP = RotationFromPose(pose0);
+  Mat33 R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R(i, j) = R_HP(i, j);
+  const Rotation R_GB(R, true);
+
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  const double r = geometry.peg_radius, L = geometry.peg_length;
+  const Vec3 com(0, 0, L / 2);
+  const Inertia inertia =
+      opt.peg_mass * UnitInertia::cylinderAlongZ(r, L / 2).shiftFromCentroid(-com);
+  Body::Rigid peg_body(MassProperties(opt.peg_mass, com, inertia));
+  MobilizedBody::Translation peg(matter.Ground(), Transform(), peg_body,
+                                 Transform(~R_GB, Vec3(0)));
+  PegHoleContact* contact =
+      AddPegHoleContact(forces, peg, Transform(), Transform(), geometry, params);
+  const double down = opt.push_force + opt.peg_mass * opt.gravity;
+  Force::ConstantForce(forces, peg, Vec3(0), Vec3(0, 0, -down));
+  system.realizeTopology();
+
+  State state = system.getDefaultState();
+  const double z_touch = FirstContactHeight(geometry, params, R_HP, opt.x, opt.y,
+                                            -opt.drop_in_depth);
+  const Eigen::Vector3d a = R_HP.col(2);
+  const double z0 = opt.start_height +
+                    (std::isnan(z_touch) ? r * std::hypot(a.x(), a.y()) : z_touch);
+  peg.setQToFitTranslation(state, Vec3(opt.x, opt.y, z0));
+  peg.setUToFitLinearVelocity(state, Vec3(0));
+
+  CPodesIntegrator integ(system, CPodes::BDF, CPodes::Newton);
+  integ.setAccuracy(opt.accuracy);
+  integ.setReturnEveryInternalStep(false);
+  TimeStepper stepper(system, integ);
+  try {
+    stepper.initialize(state);
+  } catch (const std::exception& e) {
+    throw NumericalError(std::string("contact-check: CPodes initialisation failed: ") + e.what());
+  }
+
+  double rest_since = -1;
+  const int n_checks = static_cast<int>(std::ceil(opt.max_time / opt.check_interval));
+  for (int k = 1; k <= n_checks; ++k) {
+    const double t = std::min(opt.max_time, k * opt.check_interval);
+    try {
+      stepper.stepTo(t);
+    } catch (const std::exception& e) {
+      throw NumericalError(std::string("contact-check: CPodes failed at t = ") +
+                           std::to_string(integ.getTime()) + ": " + e.what());
+    }
+    const State& s = integ.getState();
+    system.realize(s, Stage::Velocity);
+    const ContactReport rep = contact->Evaluate(s);
+    res.max_penetration = std::max(res.max_penetration, rep.max_penetration);
+    const Vec3 p = peg.getBodyOriginLocation(s);
+    const double speed = peg.getBodyOriginVelocity(s).norm();
+    res.x = p[0];
+    res.y = p[1];
+    res.z = p[2];
+    res.final_speed = speed;
+    res.settled_penetration = rep.max_penetration;
+    res.num_contacts = rep.num_contacts;
+    res.final_contacts = rep.contacts;
+    res.sim_time = s.getTime();
+    if (p[2] < -opt.drop_in_depth) {
+      res.status = ContactCheckResult::Status::kDroppedIn;
+      res.dropped_in = true;
+      break;
+    }
+    if (rep.touching && speed < opt.rest_velocity) {
+      if (rest_since < 0) rest_since = s.getTime();
+      if (s.getTime() - rest_since >= opt.rest_duration - 1e-12) {
+        res.status = ContactCheckResult::Status::kAtRest;
+        res.at_rest = true;
+        break;
+      }
+    } else {
+      rest_since = -1;
+    }
+  }
+  res.steps = integ.getNumStepsTaken();
+  res.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (res.analytic.exists) {
+    res.error = (Eigen::Vector3d(res.x, res.y, res.z) - res.analytic.position).norm();
+  }
+  std::ostringstream msg;
+  msg << ToString(res.status) << " after " << res.sim_time << " s simulated, " << res.steps
+      << " steps; final |v| = " << res.final_speed << " m/s, " << res.num_contacts
+      << " contacts";
+  res.message = msg.str();
+  return res;
+}
+
+}  // namespace msk

@@ -1,0 +1,104 @@
+#include "pipeline/model/peg_hole_contact.h"
+
+#include <algorithm>
+
+namespace msk {
+namespace {
+
+Eigen::Vector3d ToEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+SimTK::Vec3 ToSimTK(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
+
+}  // namespace
+
+PegHoleContact::PegHoleContact(const SimTK::MobilizedBody& peg_body,
+                               const SimTK::Transform& X_BP, const SimTK::Transform& X_GH,
+                               const PegHoleGeometry& geometry,
+                               const ContactParameters& params)
+    : body_(peg_body), X_BP_(X_BP), X_GH_(X_GH), geometry_(geometry), params_(params) {
+  geometry_.validate();
+  params_.validate();
+}
+
+void PegHoleContact::PegInHole(const SimTK::State& state, Eigen::Matrix3d* R_HP,
+                               Eigen::Vector3d* p_H) const {
+  const SimTK::Transform X_HP = ~X_GH_ * body_.getBodyTransform(state) * X_BP_;
+  const SimTK::Mat33& R = X_HP.R().asMat33();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) (*R_HP)(i, j) = R(i, j);
+  *p_H = ToEigen(X_HP.p());
+}
+
+PegPose PegHoleContact::Pose(const SimTK::State& state) const {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  PegInHole(state, &R, &p);
+  return PoseFromRotation(R, p);
+}
+
+std::vector<ContactPoint> PegHoleContact::Compute(const SimTK::State& state,
+                                                  std::vector<SimTK::Vec3>* stations_B) const {
+  Eigen::Matrix3d R_HP;
+  Eigen::Vector3d p_H;
+  PegInHole(state, &R_HP, &p_H);
+  std::vector<ContactPoint> contacts = FindPegHoleContacts(geometry_, params_, R_HP, p_H);
+  const SimTK::Transform& X_GB = body_.getBodyTransform(state);
+  stations_B->clear();
+  for (ContactPoint& c : contacts) {
+    const SimTK::Vec3 point_G = X_GH_ * ToSimTK(c.point);
+    const SimTK::Vec3 station_B = ~X_GB * point_G;
+    const SimTK::Vec3 v_G = body_.findStationVelocityInGround(state, station_B);
+    const Eigen::Vector3d v_H = ToEigen(~X_GH_.R() * v_G);  // hole is fixed in Ground
+    ContactForce(params_, v_H, &c);
+    stations_B->push_back(station_B);
+  }
+  return contacts;
+}
+
+void PegHoleContact::calcForce(const SimTK::State& state,
+                               SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                               SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  std::vector<SimTK::Vec3> stations;
+  const std::vector<ContactPoint> contacts = Compute(state, &stations);
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const SimTK::Vec3 f_G = X_GH_.R() * ToSimTK(contacts[i].force);
+    body_.applyForceToBodyPoint(state, stations[i], f_G, body_forces);
+  }
+}
+
+SimTK::Real PegHoleContact::calcPotentialEnergy(const SimTK::State& state) const {
+  Eigen::Matrix3d R_HP;
+  Eigen::Vector3d p_H;
+  PegInHole(state, &R_HP, &p_H);
+  double e = 0;
+  for (const ContactPoint& c : FindPegHoleContacts(geometry_, params_, R_HP, p_H))
+    e += ContactElasticEnergy(params_, c.depth);
+  return e;
+}
+
+ContactReport PegHoleContact::Evaluate(const SimTK::State& state) const {
+  ContactReport rep;
+  std::vector<SimTK::Vec3> stations;
+  rep.contacts = Compute(state, &stations);
+  rep.pose = Pose(state);
+  const Eigen::Vector3d origin(rep.pose.x, rep.pose.y, rep.pose.z);
+  for (const ContactPoint& c : rep.contacts) {
+    rep.force += c.force;
+    rep.moment += (c.point - origin).cross(c.force);
+    rep.max_penetration = std::max(rep.max_penetration, c.depth);
+  }
+  rep.num_contacts = static_cast<int>(rep.contacts.size());
+  rep.touching = rep.num_contacts > 0;
+  return rep;
+}
+
+PegHoleContact* AddPegHoleContact(SimTK::GeneralForceSubsystem& forces,
+                                  const SimTK::MobilizedBody& peg_body,
+                                  const SimTK::Transform& X_BP, const SimTK::Transform& X_GH,
+                                  const PegHoleGeometry& geometry,
+                                  const ContactParameters& params) {
+  auto* impl = new PegHoleContact(peg_body, X_BP, X_GH, geometry, params);
+  SimTK::Force::Custom(forces, impl);  // the force element takes ownership
+  return impl;
+}
+
+}  // namespace msk

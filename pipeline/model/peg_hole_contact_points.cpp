@@ -1,0 +1,306 @@
+#include "pipeline/model/peg_hole_contact_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace msk {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2 * kPi;
+// Samples used only to bracket the (at most four) extrema of a smooth
+// trigonometric function along a circle; the extremum itself is then found by
+// bisection to machine precision, so results do not depend on this number.
+constexpr int kBracketSamples = 36;
+
+double WrapAngle(double a) {
+  a = std::fmod(a, kTwoPi);
+  return a < 0 ? a + kTwoPi : a;
+}
+
+// Roots of the continuous function df on [0, 2pi) where it changes sign from
+// `from_sign` to -from_sign (from_sign = +1: maxima of the primitive).
+template <class F>
+std::vector<double> SignChanges(const F& df, int from_sign) {
+  // The grid is shifted off the angles where symmetric poses put extrema
+  // exactly (multiples of pi/4), so an extremum never sits on a sample.
+  constexpr double kPhase = 0.3711;
+  std::vector<double> roots;
+  double a = kPhase, fa = df(kPhase);
+  for (int i = 1; i <= kBracketSamples; ++i) {
+    const double b = kPhase + kTwoPi * i / kBracketSamples;
+    const double fb = df(b);
+    if (from_sign * fa > 0 && from_sign * fb <= 0) {
+      double lo = a, hi = b;
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        if (from_sign * df(mid) > 0) lo = mid; else hi = mid;
+      }
+      roots.push_back(WrapAngle(0.5 * (lo + hi)));
+    }
+    a = b;
+    fa = fb;
+  }
+  return roots;
+}
+
+struct Frame {
+  Eigen::Vector3d ex, ey, a, p;
+  double r;
+  Eigen::Vector3d Rim(double phi) const {
+    return p + r * (std::cos(phi) * ex + std::sin(phi) * ey);
+  }
+  Eigen::Vector3d RimD(double phi) const {
+    return r * (-std::sin(phi) * ex + std::cos(phi) * ey);
+  }
+  Eigen::Vector3d RimRadial(double phi) const {
+    return std::cos(phi) * ex + std::sin(phi) * ey;
+  }
+};
+
+Eigen::Vector3d Edge(double R, double psi) {
+  return Eigen::Vector3d(R * std::cos(psi), R * std::sin(psi), 0);
+}
+Eigen::Vector3d EdgeD(double R, double psi) {
+  return Eigen::Vector3d(-R * std::sin(psi), R * std::cos(psi), 0);
+}
+
+double Rho(const Eigen::Vector3d& v) { return std::hypot(v.x(), v.y()); }
+
+// Common perpendicular of the rim circle and the hole's edge circle near
+// (phi, psi): Newton on the stationary conditions of |P(phi) - Q(psi)|^2 / 2.
+bool CommonPerpendicular(const Frame& f, double R, double* phi, double* psi) {
+  for (int it = 0; it < 40; ++it) {
+    const Eigen::Vector3d P = f.Rim(*phi), Pd = f.RimD(*phi);
+    const Eigen::Vector3d Pdd = f.p - P;  // -r (cos ex + sin ey)
+    const Eigen::Vector3d Q = Edge(R, *psi), Qd = EdgeD(R, *psi), Qdd = -Q;
+    const Eigen::Vector3d w = P - Q;
+    const double g1 = w.dot(Pd), g2 = -w.dot(Qd);
+    const double h11 = Pd.dot(Pd) + w.dot(Pdd);
+    const double h22 = Qd.dot(Qd) - w.dot(Qdd);
+    const double h12 = -Pd.dot(Qd);
+    const double det = h11 * h22 - h12 * h12;
+    if (!(det > 1e-12 * h11 * h22) || h11 <= 0) return false;  // (nearly) parallel edges
+    double d1 = -(h22 * g1 - h12 * g2) / det;
+    double d2 = -(-h12 * g1 + h11 * g2) / det;
+    const double big = std::max(std::abs(d1), std::abs(d2));
+    if (big > 0.1) { d1 *= 0.1 / big; d2 *= 0.1 / big; }
+    *phi += d1;
+    *psi += d2;
+    if (big < 1e-14) return true;
+  }
+  return false;
+}
+
+void AddRimPlaneContacts(const Frame& f, double phi_low, ContactFeature feature,
+                         const std::function<bool(const Eigen::Vector3d&, double*)>& depth_of,
+                         std::vector<ContactPoint>* out) {
+  // The lowest point decides; the companions at +-120 degrees only count with it.
+  double depth = 0;
+  const Eigen::Vector3d P = f.Rim(phi_low);
+  if (!depth_of(P, &depth)) return;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d X = k == 0 ? P : f.Rim(phi_low + (k == 1 ? 1 : -1) * kTwoPi / 3);
+    double dk = 0;
+    if (k > 0 && !depth_of(X, &dk)) continue;
+    ContactPoint c;
+    c.feature = feature;
+    c.point = X;
+    c.normal = Eigen::Vector3d::UnitZ();
+    c.depth = k == 0 ? depth : dk;
+    out->push_back(c);
+  }
+}
+
+}  // namespace
+
+const char* ContactFeatureName(ContactFeature f) {
+  switch (f) {
+    case ContactFeature::kRimTopFace: return "rim-top-face";
+    case ContactFeature::kRimWall: return "rim-wall";
+    case ContactFeature::kRimBottom: return "rim-bottom";
+    case ContactFeature::kEdgeSide: return "edge-side";
+    case ContactFeature::kEdgeBottomFace: return "edge-bottom-face";
+    case ContactFeature::kEdgeEdge: return "edge-edge";
+  }
+  return "?";
+}
+
+std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
+                                              const ContactParameters& prm,
+                                              const Eigen::Matrix3d& R_HP,
+                                              const Eigen::Vector3d& p) {
+  std::vector<ContactPoint> out;
+  Frame f{R_HP.col(0), R_HP.col(1), R_HP.col(2), p, g.peg_radius};
+  const double r = g.peg_radius, R = g.hole_radius, D = g.hole_depth;
+  const double L = g.peg_length, cap = prm.capture_depth;
+
+  // Quick reject: the peg is a cylinder inside its bounding sphere; the hole
+  // block only occupies z <= 0.
+  {
+    const double half = 0.5 * L;
+    const Eigen::Vector3d centre = p + half * f.a;
+    const double bound = std::sqrt(r * r + half * half);
+    if (centre.z() - bound > 0) return out;
+  }
+
+  // ---- rim against the top face and the hole bottom (planes) --------------
+  const double az = f.ex.z(), bz = f.ey.z();
+  const double m = r * std::hypot(az, bz);  // half the rim's height range
+  const double phi_low = m > 0 ? std::atan2(-bz, -az) : 0.0;
+  AddRimPlaneContacts(
+      f, phi_low, ContactFeature::kRimTopFace,
+      [&](const Eigen::Vector3d& X, double* d) {
+        const double rho = Rho(X);
+        if (!(X.z() < 0 && rho >= R && rho <= g.top_face_radius)) return false;
+        if (-X.z() > std::max(rho - R, cap)) return false;  // nearer to the wall
+        *d = -X.z();
+        return true;
+      },
+      &out);
+  AddRimPlaneContacts(
+      f, phi_low, ContactFeature::kRimBottom,
+      [&](const Eigen::Vector3d& X, double* d) {
+        if (!(X.z() < -D && Rho(X) <= R + cap)) return false;
+        *d = -D - X.z();
+        return true;
+      },
+      &out);
+
+  // ---- rim against the bore wall: local maxima of rho along the rim -------
+  {
+    auto drho2 = [&](double phi) {
+      const Eigen::Vector3d P = f.Rim(phi), Pd = f.RimD(phi);
+      return P.x() * Pd.x() + P.y() * Pd.y();
+    };
+    for (double phi : SignChanges(drho2, +1)) {
+      const Eigen::Vector3d P = f.Rim(phi);
+      const double rho = Rho(P);
+      if (!(P.z() < 0 && rho > R)) continue;
+      if (rho - R > std::max(-P.z(), cap)) continue;  // nearer to the top face
+      ContactPoint c;
+      c.feature = ContactFeature::kRimWall;
+      c.point = P;
+      c.normal = Eigen::Vector3d(-P.x() / rho, -P.y() / rho, 0);
+      c.depth = rho - R;
+      out.push_back(c);
+    }
+  }
+
+  // ---- hole edge circle against the peg's side: local minima of d ---------
+  {
+    auto dd2 = [&](double psi) {
+      const Eigen::Vector3d v = Edge(R, psi) - p, Qd = EdgeD(R, psi);
+      return v.dot(Qd) - v.dot(f.a) * Qd.dot(f.a);
+    };
+    for (double psi : SignChanges(dd2, -1)) {
+      const Eigen::Vector3d Q = Edge(R, psi), v = Q - p;
+      const double s = v.dot(f.a);
+      const Eigen::Vector3d radial = v - s * f.a;
+      const double d = radial.norm();
+      if (!(d < r && d > 0 && s > 0 && s < L)) continue;
+      if (r - d > std::max(std::min(s, L - s), cap)) continue;  // nearer to an end face
+      ContactPoint c;
+      c.feature = ContactFeature::kEdgeSide;
+      c.point = Q;
+      c.normal = -radial / d;
+      c.depth = r - d;
+      out.push_back(c);
+    }
+  }
+
+  // ---- hole edge circle against the peg's bottom face: highest point ------
+  {
+    const double ah = std::hypot(f.a.x(), f.a.y());
+    const double psi0 = ah > 0 ? std::atan2(f.a.y(), f.a.x()) : 0.0;
+    auto depth_of = [&](double psi, double* d) {
+      const Eigen::Vector3d v = Edge(R, psi) - p;
+      const double s = v.dot(f.a);
+      const double dist = (v - s * f.a).norm();
+      if (!(s > 0 && dist < r)) return false;
+      if (s > std::max(r - dist, cap)) return false;  // nearer to the side
+      *d = s;
+      return true;
+    };
+    double d0 = 0;
+    if (depth_of(psi0, &d0)) {
+      for (int k = 0; k < 3; ++k) {
+        const double psi = psi0 + (k == 0 ? 0 : (k == 1 ? 1 : -1) * kTwoPi / 3);
+        double dk = d0;
+        if (k > 0 && !depth_of(psi, &dk)) continue;
+        ContactPoint c;
+        c.feature = ContactFeature::kEdgeBottomFace;
+        c.point = Edge(R, psi);
+        c.normal = f.a;
+        c.depth = dk;
+        out.push_back(c);
+      }
+    }
+  }
+
+  // ---- rim crossing the hole's top edge: edge against edge ----------------
+  if (m > 0 && std::abs(p.z() / m) <= 1) {
+    const double half = std::acos(p.z() / m);
+    std::vector<double> accepted;
+    for (double seed : {phi_low + half, phi_low - half}) {
+      const Eigen::Vector3d P0 = f.Rim(seed);
+      if (std::abs(Rho(P0) - R) > 20 * cap) continue;  // crossing far from the edge
+      double phi = seed, psi = std::atan2(P0.y(), P0.x());
+      if (!CommonPerpendicular(f, R, &phi, &psi)) continue;
+      phi = WrapAngle(phi);
+      bool dup = false;
+      for (double q : accepted) {
+        const double dphi = std::abs(WrapAngle(phi - q + kPi) - kPi);
+        if (dphi < 1e-9) dup = true;
+      }
+      if (dup) continue;
+      const Eigen::Vector3d P = f.Rim(phi), Q = Edge(R, psi);
+      const Eigen::Vector3d w = Q - P;
+      const double delta = w.norm();
+      if (!(delta > 0) || delta > 4 * cap) continue;
+      const Eigen::Vector3d n = w / delta;
+      const Eigen::Vector3d e_rho(std::cos(psi), std::sin(psi), 0);
+      const double tol = 1e-12;
+      // Both edges' normal cones (Gauss-map arcs) must contain n: the edges
+      // interlock and the contact is edge against edge.
+      if (n.z() < -tol || n.dot(e_rho) > tol) continue;
+      if (n.dot(f.a) < -tol || n.dot(f.RimRadial(phi)) > tol) continue;
+      ContactPoint c;
+      c.feature = ContactFeature::kEdgeEdge;
+      c.point = 0.5 * (P + Q);
+      c.normal = n;
+      c.depth = delta;
+      out.push_back(c);
+      accepted.push_back(phi);
+    }
+  }
+  return out;
+}
+
+double FrictionCoefficient(const ContactParameters& prm, double v) {
+  const double x = v / prm.transition_velocity;
+  return std::min(x, 1.0) *
+             (prm.mu_dynamic + 2 * (prm.mu_static - prm.mu_dynamic) / (1 + x * x)) +
+         prm.mu_viscous * v;
+}
+
+void ContactForce(const ContactParameters& prm, const Eigen::Vector3d& v, ContactPoint* c) {
+  const double vn = v.dot(c->normal);
+  const double depth_rate = -vn;  // the peg moving against n deepens the contact
+  double fn = prm.stiffness * std::pow(c->depth, 1.5) * (1 + 1.5 * prm.dissipation * depth_rate);
+  fn = std::max(fn, 0.0);  // no adhesion
+  const Eigen::Vector3d vt = v - vn * c->normal;
+  const double vs = vt.norm();
+  Eigen::Vector3d ft = Eigen::Vector3d::Zero();
+  if (vs > 0) ft = -FrictionCoefficient(prm, vs) * fn * vt / vs;
+  c->normal_force = fn;
+  c->slip_speed = vs;
+  c->force = fn * c->normal + ft;
+}
+
+double ContactElasticEnergy(const ContactParameters& prm, double depth) {
+  return prm.stiffness * std::pow(depth, 2.5) / 2.5;
+}
+
+}  // namespace msk
