@@ -177,8 +177,9 @@ enum class FiberVelocityAssumption {
   // Share the musculotendon speed between fiber and tendon in proportion to
   // their compliances (OpenSim's initMuscleState heuristic): tendon speed =
   // l̇_mt·k_f/(k_f + k_t), fiber velocity v = (l̇_mt − l̇_t)·cos φ, with k_f the
-  // along-tendon fiber stiffness at f_V = 1 (clamped at >= 0) and k_t the tendon
-  // stiffness; f_V = max(0, ForceVelocity(a, v̂)). Equals kIsometric when l̇_mt = 0.
+  // along-tendon fiber stiffness at f_V = 1 (a secant over l ± 1e-3·l_opt, so
+  // that it is continuous in l; clamped at >= 0) and k_t the tendon stiffness;
+  // f_V = max(0, ForceVelocity(a, v̂)). Equals kIsometric when l̇_mt = 0.
   kShareByStiffness,
   // v = 0, f_V = 1: the fiber is isometric whatever l̇_mt.
   kIsometric,

@@ -229,6 +229,41 @@ TEST_F(ThelenEquilibrium, InitialEquilibriumAtSeveralMusculotendonLengths) {
   }
 }
 
+TEST_F(ThelenEquilibrium, SweepNeverFailsToConverge) {
+  // Every (l_mt, a, l̇_mt) either converges to Eq. 4 within 1e-8·F0 or, when no
+  // root exists above l_min, says so; never kNotConverged.
+  int converged = 0, lower = 0;
+  for (const ThelenParameters& p : muscles()) {
+    for (double k = -0.2; k <= 2.5; k += 0.05) {
+      const double lmt = p.tendon_slack_length + k * p.optimal_fiber_length;
+      for (double a : {0.01, 0.3, 0.7, 1.0}) {
+        for (double speed : {0.0, -0.3, -0.1, -0.01, 0.01, 0.1, 0.3}) {
+          const EquilibriumSolution s = SolveEquilibriumFiberLength(a, lmt, speed, p);
+          ASSERT_NE(s.status, EquilibriumStatus::kNotConverged)
+              << p.name << " k=" << k << " a=" << a << " speed=" << speed << ": " << s.message;
+          // Shorter than the slack tendon: no equilibrium; well above: always one.
+          if (k <= 0.0) {
+            EXPECT_EQ(s.status, EquilibriumStatus::kFiberAtLowerBound) << p.name;
+          }
+          if (k >= 0.3) {
+            EXPECT_TRUE(s.converged()) << p.name << " k=" << k;
+          }
+          if (s.converged()) {
+            ++converged;
+            EXPECT_LE(std::abs(Residual(a, s.fiber_length, lmt, s.force_velocity, p)),
+                      1e-8 * p.max_isometric_force);
+          } else {
+            ++lower;
+            EXPECT_EQ(s.fiber_length, p.minimum_fiber_length());
+            EXPECT_GT(Residual(a, s.fiber_length, lmt, s.force_velocity, p), 0.0);
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(converged + lower, 16 * 55 * 4 * 7);
+}
+
 TEST_F(ThelenEquilibrium, SlackMusculotendonReportsLowerBound) {
   for (const ThelenParameters& p : muscles()) {
     const double lmin = p.minimum_fiber_length();
