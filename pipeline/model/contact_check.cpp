@@ -57,6 +57,8 @@ void ContactCheckOptions::validate() const {
   Require(start_height >= 0, "start_height", "a height >= 0 [m]", start_height);
   Require(peg_mass > 0, "peg_mass", "a mass > 0 [kg]", peg_mass);
   Require(push_force >= 0, "push_force", "a force >= 0 [N]", push_force);
+  Require(true, "lateral_force_x", "a finite force [N]", lateral_force_x);
+  Require(true, "lateral_force_y", "a finite force [N]", lateral_force_y);
   Require(gravity >= 0, "gravity", "an acceleration >= 0 [m/s^2]", gravity);
   Require(push_force > 0 || gravity > 0, "push_force", "push_force > 0 or gravity > 0",
           push_force);
@@ -115,12 +117,13 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
   PegHoleContact* contact =
       AddPegHoleContact(forces, peg, Transform(), Transform(), geometry, params);
   const double down = opt.push_force + opt.peg_mass * opt.gravity;
-  Force::ConstantForce(forces, peg, Vec3(0), Vec3(0, 0, -down));
+  Force::ConstantForce(forces, peg, Vec3(0),
+                       Vec3(opt.lateral_force_x, opt.lateral_force_y, -down));
   system.realizeTopology();
 
   State state = system.getDefaultState();
   const double z_touch = FirstContactHeight(geometry, params, R_HP, opt.x, opt.y,
-                                            -opt.drop_in_depth);
+                                            -geometry.hole_depth);
   const Eigen::Vector3d a = R_HP.col(2);
   const double z0 = opt.start_height +
                     (std::isnan(z_touch) ? r * std::hypot(a.x(), a.y()) : z_touch);
@@ -161,7 +164,12 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
     res.num_contacts = rep.num_contacts;
     res.final_contacts = rep.contacts;
     res.sim_time = s.getTime();
-    if (p[2] < -opt.drop_in_depth) {
+    if (opt.record_trajectory) {
+      res.trajectory.push_back(ContactCheckSample{s.getTime(), p[0], p[1], p[2], speed,
+                                                  rep.num_contacts, rep.max_penetration,
+                                                  integ.getNumStepsTaken()});
+    }
+    if (p[2] + r * std::hypot(a.x(), a.y()) < -opt.drop_in_depth) {
       res.status = ContactCheckResult::Status::kDroppedIn;
       res.dropped_in = true;
       break;

@@ -21,17 +21,32 @@ struct ContactCheckOptions {
   double x = 0.0, y = 0.0;      // start position of the bottom-face centre in H [m]
   double start_height = 1e-4;   // start this far above the height of first contact at (x, y)
                                 // (if there is none: above lowest rim point at z = 0) [m]
-  double peg_mass = 0.5;        // [kg]
+  double peg_mass = 1.0;        // [kg] (solid aluminium peg of the default size: 1.4 kg)
   double push_force = 20.0;     // constant force along -z_H at the bottom-face centre [N]
+  double lateral_force_x = 0.0; // constant horizontal force on the peg along x_H [N]
+  double lateral_force_y = 0.0; // ... along y_H [N] (friction checks)
   double gravity = 0.0;         // gravitational acceleration along -z_H [m/s^2]
   double accuracy = 1e-4;       // CPodes relative accuracy
   double max_time = 3.0;        // give up after this simulated time [s]
   double rest_velocity = 1e-6;  // |v| below this ...            [m/s]
   double rest_duration = 0.02;  // ... for this long, in contact, is "at rest" [s]
   double check_interval = 1e-3; // interval of the rest/drop-in checks [s]
-  double drop_in_depth = 0.01;  // bottom-face centre this far below z = 0 is "dropped in" [m]
+  // "Dropped in": the highest point of the peg's bottom rim is this far below
+  // the top surface, i.e. the whole bottom face has passed the mouth (in every
+  // three-point state the rim crosses z = 0, so this never mistakes one) [m].
+  double drop_in_depth = 5e-4;
+  bool record_trajectory = false;  // keep one ContactCheckSample per check interval
 
   void validate() const;  // InputError naming the field ("contact_check/<name>")
+};
+
+struct ContactCheckSample {
+  double t = 0;                     // [s]
+  double x = 0, y = 0, z = 0;       // bottom-face centre in H [m]
+  double speed = 0;                 // [m/s]
+  int num_contacts = 0;
+  double max_penetration = 0;       // [m]
+  long steps = 0;                   // integrator steps taken so far
 };
 
 struct ContactCheckResult {
@@ -51,6 +66,7 @@ struct ContactCheckResult {
   long steps = 0;                    // integrator steps taken
   ThreePointState analytic;          // for comparison (analytic.exists false: drops in)
   double error = 0;                  // |final - analytic position| when analytic.exists [m]
+  std::vector<ContactCheckSample> trajectory;  // when options.record_trajectory
 };
 
 // Throws InputError for bad options/geometry/params, NumericalError if the

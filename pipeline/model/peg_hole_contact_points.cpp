@@ -10,17 +10,19 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2 * kPi;
 // Samples used only to bracket the (at most four) extrema of a smooth
-// trigonometric function along a circle; the extremum itself is then found by
-// bisection to machine precision, so results do not depend on this number.
-constexpr int kBracketSamples = 36;
+// trigonometric function along a circle; the extremum itself is then found to
+// machine precision, so results do not depend on this number.
+constexpr int kBracketSamples = 24;
 
 double WrapAngle(double a) {
   a = std::fmod(a, kTwoPi);
   return a < 0 ? a + kTwoPi : a;
 }
 
-// Roots of the continuous function df on [0, 2pi) where it changes sign from
-// `from_sign` to -from_sign (from_sign = +1: maxima of the primitive).
+// Roots of the continuous function df on one turn where it changes sign from
+// `from_sign` to -from_sign (from_sign = +1: maxima of the primitive). Each
+// bracket is refined by the Illinois variant of regula falsi (superlinear,
+// never leaves the bracket) to ~1e-14 rad.
 template <class F>
 std::vector<double> SignChanges(const F& df, int from_sign) {
   // The grid is shifted off the angles where symmetric poses put extrema
@@ -32,10 +34,21 @@ std::vector<double> SignChanges(const F& df, int from_sign) {
     const double b = kPhase + kTwoPi * i / kBracketSamples;
     const double fb = df(b);
     if (from_sign * fa > 0 && from_sign * fb <= 0) {
-      double lo = a, hi = b;
-      for (int k = 0; k < 60; ++k) {
-        const double mid = 0.5 * (lo + hi);
-        if (from_sign * df(mid) > 0) lo = mid; else hi = mid;
+      double lo = a, hi = b, flo = fa, fhi = fb;
+      int side = 0;
+      for (int k = 0; k < 60 && hi - lo > 1e-14; ++k) {
+        const double x = (lo * fhi - hi * flo) / (fhi - flo);
+        const double fx = df(x);
+        if (fx == 0) { lo = hi = x; break; }
+        if ((fx > 0) == (flo > 0)) {
+          lo = x; flo = fx;
+          if (side == -1) fhi *= 0.5;
+          side = -1;
+        } else {
+          hi = x; fhi = fx;
+          if (side == +1) flo *= 0.5;
+          side = +1;
+        }
       }
       roots.push_back(WrapAngle(0.5 * (lo + hi)));
     }

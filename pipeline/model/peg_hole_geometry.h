@@ -55,7 +55,7 @@ struct PegHoleGeometry {
 // (the same regularisation as Simbody's HuntCrossleyForce: |f_t|/f_n rises
 // from 0 to mu_s at v = v_t and falls towards mu_d for v >> v_t).
 struct ContactParameters {
-  double stiffness = 2e10;           // k [N/m^1.5]
+  double stiffness = 1e11;           // k [N/m^1.5]
   double dissipation = 2.0;          // c [s/m]
   double mu_static = 0.15;           // mu_s [-]
   double mu_dynamic = 0.1;           // mu_d [-]
