@@ -36,13 +36,18 @@ double NewtonFromAbove(F eval, double s) {
 }  // namespace
 
 WindowActivation ActivationAfterWindow(double excitation, double activation, double horizon,
-                                       const ActivationDynamics& d) {
+                                       const ActivationDynamics& d, bool clamp_excitation) {
   MSK_DEMAND(std::isfinite(excitation) && std::isfinite(activation), "non-finite u or a");
   MSK_DEMAND(horizon >= 0, "window length must be >= 0");
-  const double u = std::clamp(excitation, d.minimum_activation, 1.0);
   const double a0 = std::clamp(activation, d.minimum_activation, 1.0);
-  // Clamping u makes a₁ flat in the raw excitation outside [a_min, 1].
-  const double clamp_slope = (excitation >= d.minimum_activation && excitation <= 1.0) ? 1.0 : 0.0;
+  double u = excitation, clamp_slope = 1.0;
+  if (clamp_excitation) {
+    u = std::clamp(excitation, d.minimum_activation, 1.0);
+    // Clamping u makes a₁ flat in the raw excitation outside [a_min, 1].
+    clamp_slope = (excitation >= d.minimum_activation && excitation <= 1.0) ? 1.0 : 0.0;
+  } else {
+    MSK_DEMAND(u > -1.0 / 3.0, "the unclamped activation map needs u > -1/3");
+  }
   WindowActivation out;
   if (std::isinf(horizon)) {
     out.activation = u;

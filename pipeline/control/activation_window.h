@@ -17,7 +17,10 @@
 // T = +∞ gives the steady state a₁ = u (∂a₁/∂u = 1).
 //
 // Clamping, as thelen_muscle.h ActivationDerivative (OpenSim 4): a₀ and u are clamped to
-// [a_min, 1] before use, so the map is the exact solution of the plant's own ODE.
+// [a_min, 1] before use, so the map is the exact solution of the plant's own ODE. With
+// `clamp_excitation = false` u is not clamped (the same formulas, continued smoothly to any
+// u > −1/3): the static optimisation's subproblems use that so that their free excitations
+// see no kink at a_min or 1 (the box [u_min, u_max] ⊂ [a_min, 1] is enforced outside).
 // The map is continuous in u with a kink at u = a₀ (the two branches' time constants differ),
 // where the activation-side slope is returned.
 // Units: u, a [-]; T, τ [s].
@@ -40,6 +43,7 @@ struct WindowActivation {
 
 // a(t+T) for excitation u held over a window of T ≥ 0 s (T = +∞ → steady state) from a₀.
 WindowActivation ActivationAfterWindow(double excitation, double activation, double horizon,
-                                       const ActivationDynamics& dynamics);
+                                       const ActivationDynamics& dynamics,
+                                       bool clamp_excitation = true);
 
 }  // namespace msk

@@ -1,0 +1,284 @@
+#include "pipeline/control/static_optimization.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace msk {
+namespace {
+
+// x(u) = d − C·a(u) and everything needed for residuals and Jacobians.
+struct EliminatedProblem {
+  Eigen::MatrixXd C;        // [n_q × n_m]
+  Eigen::VectorXd d;        // [n_q]
+  Eigen::MatrixXd reserve;  // B_r·diag(T_o), for the constraint check
+  const StaticOptimizationProblem* p = nullptr;
+
+  // a(t+T; u) and ∂a/∂u, continued smoothly outside [a_min, 1] (activation_window.h) so the
+  // free-set subproblems have no kinks there; u is kept in [−0.25, 2] (far outside the box,
+  // where only the direction towards a subproblem minimiser matters).
+  void Activation(const double* u, Eigen::VectorXd* a, Eigen::VectorXd* slope) const {
+    const int n = p->num_muscles();
+    a->resize(n);
+    slope->resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double ui = std::clamp(u[i], -0.25, 2.0);
+      const WindowActivation w = ActivationAfterWindow(ui, p->activation[i], p->horizon,
+                                                       p->activation_dynamics[i], false);
+      (*a)[i] = w.activation;
+      (*slope)[i] = w.slope;
+    }
+  }
+};
+
+void CheckFinite(const Eigen::MatrixXd& m, const char* field) {
+  if (!m.allFinite()) throw InputError("", field, "expected finite numbers");
+}
+
+void CheckProblem(const StaticOptimizationProblem& p) {
+  const Eigen::Index nm = p.force_slope.size(), nq = p.qddot_target.size();
+  MSK_DEMAND(nm > 0 && nq > 0, "static optimisation needs muscles and coordinates");
+  MSK_DEMAND(p.qddot_passive.size() == nq && p.qddot_per_force.rows() == nq &&
+                 p.qddot_per_force.cols() == nm && p.qddot_per_reserve.rows() == nq &&
+                 p.qddot_per_reserve.cols() == nq && p.force_offset.size() == nm &&
+                 p.activation.size() == nm &&
+                 static_cast<Eigen::Index>(p.activation_dynamics.size()) == nm &&
+                 p.reserve_optimal_torque.size() == nq,
+             "static optimisation problem has inconsistent sizes");
+  CheckFinite(p.qddot_target, "qddot_target");
+  CheckFinite(p.qddot_passive, "qddot_passive");
+  CheckFinite(p.qddot_per_force, "qddot_per_force");
+  CheckFinite(p.qddot_per_reserve, "qddot_per_reserve");
+  CheckFinite(p.force_offset, "force_offset");
+  CheckFinite(p.force_slope, "force_slope");
+  CheckFinite(p.activation, "activation");
+  if (!(p.reserve_optimal_torque.array() > 0).all() || !p.reserve_optimal_torque.allFinite())
+    throw InputError("", "reserve_optimal_torque", "expected optimal torques > 0 N m");
+  if (!(p.horizon > 0)) throw InputError("", "horizon", "expected a look-ahead window > 0 s");
+}
+
+EliminatedProblem Eliminate(const StaticOptimizationProblem& p) {
+  EliminatedProblem e;
+  e.p = &p;
+  e.reserve = p.qddot_per_reserve * p.reserve_optimal_torque.asDiagonal();
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(e.reserve);
+  if (!lu.isInvertible())
+    throw NumericalError("static optimisation: the reserve actuators do not span the "
+                         "coordinates (B_r·T_o is singular)");
+  e.C = lu.solve(p.qddot_per_force * p.force_slope.asDiagonal());
+  e.d = lu.solve(p.qddot_target - p.qddot_passive - p.qddot_per_force * p.force_offset);
+  return e;
+}
+
+// Residuals [u; x(u)] as a function of the free excitations only; the others are held at
+// their bounds (the active set).
+class FreeSetCost : public ceres::CostFunction {
+ public:
+  FreeSetCost(const EliminatedProblem& e, std::vector<int> free, Eigen::VectorXd u_fixed)
+      : e_(e), free_(std::move(free)), u_(std::move(u_fixed)) {
+    nm_ = e.p->num_muscles();
+    nq_ = e.p->num_coordinates();
+    set_num_residuals(nm_ + nq_);
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(free_.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    Eigen::VectorXd u = u_;
+    for (size_t k = 0; k < free_.size(); ++k) u[free_[k]] = parameters[0][k];
+    Eigen::VectorXd a, slope;
+    e_.Activation(u.data(), &a, &slope);
+    for (int i = 0; i < nm_; ++i) residuals[i] = u[i];
+    Eigen::Map<Eigen::VectorXd>(residuals + nm_, nq_) = e_.d - e_.C * a;
+    if (jacobians && jacobians[0]) {
+      const int nf = static_cast<int>(free_.size());
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> j(
+          jacobians[0], nm_ + nq_, nf);
+      j.setZero();
+      for (int k = 0; k < nf; ++k) {
+        const int i = free_[k];
+        j(i, k) = 1;
+        j.block(nm_, k, nq_, 1) = -e_.C.col(i) * slope[i];
+      }
+    }
+    return true;
+  }
+
+ private:
+  const EliminatedProblem& e_;
+  std::vector<int> free_;
+  Eigen::VectorXd u_;
+  int nm_ = 0, nq_ = 0;
+};
+
+// ∇(½‖u‖² + ½‖x(u)‖²) = u − diag(∂a/∂u)·Cᵀ·x(u).
+Eigen::VectorXd Gradient(const EliminatedProblem& e, const Eigen::VectorXd& u) {
+  Eigen::VectorXd a, slope;
+  e.Activation(u.data(), &a, &slope);
+  const Eigen::VectorXd x = e.d - e.C * a;
+  return u - slope.asDiagonal() * (e.C.transpose() * x);
+}
+
+double KktResidual(const EliminatedProblem& e, const Eigen::VectorXd& u,
+                   const StaticOptimizationOptions& o) {
+  const Eigen::VectorXd g = Gradient(e, u);
+  double worst = 0;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    // Projected gradient: u − Π(u − g).
+    const double projected = u[i] - std::clamp(u[i] - g[i], o.excitation_min, o.excitation_max);
+    worst = std::max(worst, std::abs(projected));
+  }
+  return worst;
+}
+
+}  // namespace
+
+void StaticOptimizationOptions::validate() const {
+  if (!(excitation_min >= 0 && excitation_min < excitation_max && excitation_max <= 1))
+    throw InputError("", "excitation_min", "expected 0 <= excitation_min < excitation_max <= 1");
+  if (max_iterations < 1) throw InputError("", "max_iterations", "expected an integer >= 1");
+  if (!(function_tolerance > 0)) throw InputError("", "function_tolerance", "expected a number > 0");
+  if (!(gradient_tolerance > 0)) throw InputError("", "gradient_tolerance", "expected a number > 0");
+  if (!(parameter_tolerance > 0)) throw InputError("", "parameter_tolerance", "expected a number > 0");
+}
+
+StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem& problem,
+                                                 const Eigen::VectorXd& warm_start,
+                                                 const StaticOptimizationOptions& options) {
+  CheckProblem(problem);
+  const int nm = problem.num_muscles();
+  MSK_DEMAND(warm_start.size() == nm, "warm start has the wrong size");
+  const EliminatedProblem e = Eliminate(problem);
+
+  Eigen::VectorXd u = warm_start;
+  for (int i = 0; i < nm; ++i)
+    u[i] = std::isfinite(u[i]) ? std::clamp(u[i], options.excitation_min, options.excitation_max)
+                               : options.excitation_min;
+  const double lo = options.excitation_min, hi = options.excitation_max;
+
+  // Primal active-set method. Ceres' own bounds only project each LM step onto the box,
+  // which stalls short of the KKT point when bounds are active (measured on a planted
+  // problem: "CONVERGENCE" with a projected gradient of 1.7e-2). Here Ceres solves the
+  // unconstrained problem in the free excitations; the outer loop adds a blocking bound
+  // (after a feasible step towards the subproblem's minimiser) or releases the bound whose
+  // multiplier has the wrong sign, until the KKT conditions hold. The active set starts
+  // from the warm start (excitations exactly at a bound whose gradient pushes outward), so
+  // consecutive windows usually need one subproblem.
+  std::vector<int> state(nm, 0);  // −1 at lower bound, +1 at upper, 0 free
+  {
+    const Eigen::VectorXd g = Gradient(e, u);
+    for (int i = 0; i < nm; ++i) {
+      if (u[i] == lo && g[i] > 0) state[i] = -1;
+      if (u[i] == hi && g[i] < 0) state[i] = +1;
+    }
+  }
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = options.gradient_tolerance;
+  so.parameter_tolerance = options.parameter_tolerance;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  // The subproblems are nearly linear least squares: start with a huge trust region so the
+  // first LM steps are Gauss–Newton steps (Ceres' default radius 1e4 damps them and
+  // converges linearly, stopping on the function tolerance with gradients ~1e-9).
+  so.initial_trust_region_radius = 1e12;
+  so.max_trust_region_radius = 1e16;
+
+  int total_iterations = 0, subproblems = 0;
+  bool kkt = false, inner_converged = true;
+  const int max_outer = 4 * nm + 10;
+  for (int outer = 0; outer < max_outer && !kkt; ++outer) {
+    std::vector<int> free;
+    for (int i = 0; i < nm; ++i) {
+      if (state[i] == -1) u[i] = lo;
+      if (state[i] == +1) u[i] = hi;
+      if (state[i] == 0) free.push_back(i);
+    }
+    Eigen::VectorXd target = u;
+    if (!free.empty()) {
+      Eigen::VectorXd z(free.size());
+      for (size_t k = 0; k < free.size(); ++k) z[k] = u[free[k]];
+      ceres::Problem cp;
+      cp.AddResidualBlock(new FreeSetCost(e, free, u), nullptr, z.data());
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &cp, &summary);
+      ++subproblems;
+      total_iterations += static_cast<int>(summary.iterations.size()) - 1;
+      if (summary.termination_type == ceres::FAILURE ||
+          summary.termination_type == ceres::USER_FAILURE)
+        throw NumericalError("static optimisation failed: " + summary.message);
+      inner_converged = summary.termination_type == ceres::CONVERGENCE;
+      for (size_t k = 0; k < free.size(); ++k) target[free[k]] = z[k];
+    }
+    // Step from the feasible u towards the subproblem's minimiser, stopping at the first
+    // bound it would cross; that excitation joins the active set.
+    double alpha = 1;
+    int blocking = -1;
+    for (int i : free) {
+      const double step = target[i] - u[i];
+      if (target[i] < lo && step < 0) {
+        const double ai = (lo - u[i]) / step;
+        if (ai < alpha) { alpha = ai; blocking = i; }
+      } else if (target[i] > hi && step > 0) {
+        const double ai = (hi - u[i]) / step;
+        if (ai < alpha) { alpha = ai; blocking = i; }
+      }
+    }
+    if (blocking >= 0) {
+      for (int i : free) u[i] = std::clamp(u[i] + alpha * (target[i] - u[i]), lo, hi);
+      state[blocking] = target[blocking] < lo ? -1 : +1;
+      continue;
+    }
+    u = target;
+    // Multipliers of the active bounds: ∂(½cost)/∂uᵢ must point out of the box.
+    const Eigen::VectorXd g = Gradient(e, u);
+    int release = -1;
+    double worst = 0;
+    for (int i = 0; i < nm; ++i) {
+      const double wrong = state[i] == -1 ? -g[i] : state[i] == +1 ? g[i] : 0.0;
+      if (wrong > worst) { worst = wrong; release = i; }
+    }
+    if (release >= 0 && worst > options.gradient_tolerance) {
+      state[release] = 0;
+      continue;
+    }
+    kkt = true;
+  }
+  StaticOptimizationResult r;
+  r.excitation = u;
+  Eigen::VectorXd slope;
+  e.Activation(u.data(), &r.predicted_activation, &slope);
+  r.reserve_control = e.d - e.C * r.predicted_activation;
+  r.reserve_torque = problem.reserve_optimal_torque.cwiseProduct(r.reserve_control);
+  r.predicted_force = problem.force_offset + problem.force_slope.cwiseProduct(r.predicted_activation);
+  r.cost = u.squaredNorm() + r.reserve_control.squaredNorm();
+  r.kkt_residual = KktResidual(e, u, options);
+  const Eigen::VectorXd qddot = problem.qddot_passive + problem.qddot_per_force * r.predicted_force +
+                                e.reserve * r.reserve_control;
+  r.constraint_residual = (qddot - problem.qddot_target).cwiseAbs().maxCoeff();
+  r.iterations = total_iterations;
+  r.subproblems = subproblems;
+  r.converged = kkt && inner_converged;
+  r.termination = !kkt ? "ACTIVE_SET_LIMIT" : inner_converged ? "CONVERGENCE" : "NO_CONVERGENCE";
+  return r;
+}
+
+double StaticOptimizationKktResidual(const StaticOptimizationProblem& problem,
+                                     const Eigen::VectorXd& excitation,
+                                     const StaticOptimizationOptions& options) {
+  CheckProblem(problem);
+  const EliminatedProblem e = Eliminate(problem);
+  return KktResidual(e, excitation, options);
+}
+
+}  // namespace msk

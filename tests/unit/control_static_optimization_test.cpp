@@ -1,0 +1,183 @@
+#include "pipeline/control/static_optimization.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "pipeline/core/error.h"
+
+namespace msk {
+namespace {
+
+constexpr int kMuscles = 16;
+constexpr int kDofs = 5;
+
+Eigen::MatrixXd Random(int rows, int cols, std::mt19937* rng, double lo, double hi) {
+  std::uniform_real_distribution<double> d(lo, hi);
+  Eigen::MatrixXd m(rows, cols);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) m(i, j) = d(*rng);
+  return m;
+}
+
+// A problem whose eliminated form has the chosen C and d (x = d − C·a): the plant data are
+// built backwards from them, with an SPD "inverse mass matrix" B_r.
+StaticOptimizationProblem ProblemWithEliminatedForm(const Eigen::MatrixXd& C, const Eigen::VectorXd& d,
+                                                    double horizon, std::mt19937* rng) {
+  StaticOptimizationProblem p;
+  const Eigen::MatrixXd a = Random(kDofs, kDofs, rng, -1, 1);
+  p.qddot_per_reserve = a * a.transpose() + kDofs * Eigen::MatrixXd::Identity(kDofs, kDofs);
+  p.reserve_optimal_torque = Random(kDofs, 1, rng, 0.5, 2.0);
+  p.force_slope = Random(kMuscles, 1, rng, 100, 1000);
+  p.force_offset = Random(kMuscles, 1, rng, 0, 20);
+  const Eigen::MatrixXd reserve = p.qddot_per_reserve * p.reserve_optimal_torque.asDiagonal();
+  p.qddot_per_force = reserve * C * p.force_slope.cwiseInverse().asDiagonal();
+  p.qddot_passive = Random(kDofs, 1, rng, -5, 5);
+  p.qddot_target = p.qddot_passive + p.qddot_per_force * p.force_offset + reserve * d;
+  p.activation = Eigen::VectorXd::Constant(kMuscles, 0.1);
+  p.horizon = horizon;
+  p.activation_dynamics.assign(kMuscles, ActivationDynamics{});
+  return p;
+}
+
+TEST(StaticOptimization, PlantedInteriorOptimum) {
+  // Steady state (a = u): ½‖u‖² + ½‖d − Cu‖² is minimised at u* = Cᵀw when d = Cu* + w.
+  std::mt19937 rng(7);
+  const Eigen::MatrixXd C = Random(kDofs, kMuscles, &rng, 0.0, 1.0);
+  const Eigen::VectorXd w = Random(kDofs, 1, &rng, 0.02, 0.12);
+  const Eigen::VectorXd u_star = C.transpose() * w;
+  ASSERT_GT(u_star.minCoeff(), 0.02);
+  ASSERT_LT(u_star.maxCoeff(), 1.0);
+  const StaticOptimizationProblem p =
+      ProblemWithEliminatedForm(C, C * u_star + w, std::numeric_limits<double>::infinity(), &rng);
+  const StaticOptimizationResult r = SolveStaticOptimization(p, Eigen::VectorXd::Constant(kMuscles, 0.5));
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((r.reserve_control - w).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(r.kkt_residual, 1e-10);
+  EXPECT_LT(r.constraint_residual, 1e-9);
+  EXPECT_NEAR(r.cost, u_star.squaredNorm() + w.squaredNorm(), 1e-9);
+  EXPECT_LT((r.reserve_torque - p.reserve_optimal_torque.cwiseProduct(w)).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(StaticOptimization, PlantedOptimumWithActiveBounds) {
+  // u* = Π(Cᵀw) satisfies the KKT conditions of the strictly convex box QP when x(u*) = w.
+  std::mt19937 rng(11);
+  const Eigen::MatrixXd C = Random(kDofs, kMuscles, &rng, -1.0, 1.0);
+  Eigen::VectorXd w = Random(kDofs, 1, &rng, -1.0, 1.0);
+  w *= 1.5 / (C.transpose() * w).maxCoeff();  // some excitations want more than u_max = 1
+  const Eigen::VectorXd v = C.transpose() * w;
+  const Eigen::VectorXd u_star = v.cwiseMax(0.02).cwiseMin(1.0);
+  int lower = 0, upper = 0;
+  for (int i = 0; i < kMuscles; ++i) {
+    lower += u_star[i] == 0.02;
+    upper += u_star[i] == 1.0;
+  }
+  ASSERT_GT(lower, 0);
+  ASSERT_GT(upper, 0);
+  ASSERT_LT(lower + upper, kMuscles);
+  const StaticOptimizationProblem p =
+      ProblemWithEliminatedForm(C, C * u_star + w, std::numeric_limits<double>::infinity(), &rng);
+  for (const Eigen::VectorXd& start :
+       {Eigen::VectorXd(Eigen::VectorXd::Constant(kMuscles, 0.02)),
+        Eigen::VectorXd(Eigen::VectorXd::Constant(kMuscles, 1.0)),
+        Eigen::VectorXd(Random(kMuscles, 1, &rng, 0.0, 1.0))}) {
+    const StaticOptimizationResult r = SolveStaticOptimization(p, start);
+    EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-8) << r.termination << " sub " << r.subproblems << " it " << r.iterations;
+    EXPECT_LT(r.kkt_residual, 1e-8);
+    EXPECT_LT(r.constraint_residual, 1e-9);
+  }
+}
+
+TEST(StaticOptimization, WindowedProblemFindsThePlantedStationaryPoint) {
+  // With activation dynamics over T = 10 ms, a(u) is nonlinear. Plant a stationary point:
+  // pick x* = w and solve uᵢ = ∂aᵢ/∂u(uᵢ)·(Cᵀw)ᵢ per muscle (bisection), which makes
+  // ∇(½cost) = u − diag(∂a/∂u)·Cᵀx vanish when d = C·a(u*) + w.
+  std::mt19937 rng(3);
+  const Eigen::MatrixXd C = Random(kDofs, kMuscles, &rng, 0.0, 1.0);
+  const Eigen::VectorXd w = Random(kDofs, 1, &rng, 0.05, 0.4);
+  const Eigen::VectorXd a0 = Random(kMuscles, 1, &rng, 0.02, 0.6);
+  const Eigen::VectorXd c = C.transpose() * w;
+  const ActivationDynamics dyn;
+  Eigen::VectorXd u_star(kMuscles), a_star(kMuscles);
+  for (int i = 0; i < kMuscles; ++i) {
+    double lo = 0.02, hi = 1.0;
+    auto h = [&](double u) { return u - ActivationAfterWindow(u, a0[i], 0.01, dyn).slope * c[i]; };
+    ASSERT_LT(h(lo), 0);
+    ASSERT_GT(h(hi), 0);
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (h(mid) < 0 ? lo : hi) = mid;
+    }
+    u_star[i] = 0.5 * (lo + hi);
+    a_star[i] = ActivationAfterWindow(u_star[i], a0[i], 0.01, dyn).activation;
+  }
+  ASSERT_GT(u_star.minCoeff(), 0.02);
+  StaticOptimizationProblem p = ProblemWithEliminatedForm(C, C * a_star + w, 0.010, &rng);
+  p.activation = a0;
+  ASSERT_LT(StaticOptimizationKktResidual(p, u_star), 1e-12);
+  Eigen::VectorXd start = u_star;
+  for (int i = 0; i < kMuscles; ++i) start[i] += 0.01 * ((i % 3) - 1);
+  const StaticOptimizationResult r = SolveStaticOptimization(p, start);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((r.reserve_control - w).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT(r.constraint_residual, 1e-9);
+  // From far away (all at the lower bound, or all at 1) the solver still ends on a KKT point
+  // satisfying the equality; the problem is not convex (the activation map has a kink at
+  // u = a(t)), so that point need not be u*, but it cannot be worse than a perturbed one.
+  for (double s0 : {0.02, 1.0}) {
+    const StaticOptimizationResult f = SolveStaticOptimization(p, Eigen::VectorXd::Constant(kMuscles, s0));
+    EXPECT_TRUE(f.converged) << f.termination;
+    EXPECT_LT(f.kkt_residual, 1e-8);
+    EXPECT_LT(f.constraint_residual, 1e-9);
+    EXPECT_GE(f.excitation.minCoeff(), 0.02);
+    EXPECT_LE(f.excitation.maxCoeff(), 1.0);
+  }
+  Eigen::VectorXd worse = r.excitation;
+  worse[0] += 0.05;
+  EXPECT_GT(StaticOptimizationKktResidual(p, worse), 1e-3);
+}
+
+TEST(StaticOptimization, WeakMusclesSaturateAndReservesTakeTheRest) {
+  // One DoF, one muscle that can produce at most 1 rad/s² at u = 1: asking 3 rad/s² leaves
+  // the rest to the reserve, which then costs much more than the muscle at its bound.
+  StaticOptimizationProblem p;
+  p.qddot_target = Eigen::VectorXd::Constant(1, 3.0);
+  p.qddot_passive = Eigen::VectorXd::Zero(1);
+  p.qddot_per_force = Eigen::MatrixXd::Constant(1, 1, 0.01);
+  p.qddot_per_reserve = Eigen::MatrixXd::Constant(1, 1, 2.0);
+  p.force_offset = Eigen::VectorXd::Zero(1);
+  p.force_slope = Eigen::VectorXd::Constant(1, 100.0);
+  p.activation = Eigen::VectorXd::Constant(1, 0.5);
+  p.horizon = std::numeric_limits<double>::infinity();
+  p.activation_dynamics.assign(1, ActivationDynamics{});
+  p.reserve_optimal_torque = Eigen::VectorXd::Constant(1, 0.1);
+  const StaticOptimizationResult r = SolveStaticOptimization(p, Eigen::VectorXd::Constant(1, 0.3));
+  EXPECT_DOUBLE_EQ(r.excitation[0], 1.0);
+  // q̈ = 0.01·100·1 + 2·0.1·x = 3 → x = 10, τ = 1 N·m.
+  EXPECT_NEAR(r.reserve_control[0], 10.0, 1e-9);
+  EXPECT_NEAR(r.reserve_torque[0], 1.0, 1e-10);
+  EXPECT_LT(r.kkt_residual, 1e-12);
+}
+
+TEST(StaticOptimization, BadDataIsRejected) {
+  std::mt19937 rng(5);
+  StaticOptimizationProblem p = ProblemWithEliminatedForm(Random(kDofs, kMuscles, &rng, 0, 1),
+                                                          Eigen::VectorXd::Zero(kDofs), 0.01, &rng);
+  StaticOptimizationProblem nan = p;
+  nan.qddot_target[2] = std::nan("");
+  EXPECT_THROW(SolveStaticOptimization(nan, p.activation), InputError);
+  StaticOptimizationProblem singular = p;
+  singular.qddot_per_reserve.row(1).setZero();
+  EXPECT_THROW(SolveStaticOptimization(singular, p.activation), NumericalError);
+  StaticOptimizationOptions o;
+  o.excitation_min = 0.5;
+  o.excitation_max = 0.4;
+  EXPECT_THROW(o.validate(), InputError);
+}
+
+}  // namespace
+}  // namespace msk
