@@ -1,0 +1,101 @@
+#include "pipeline/model/coupled_wrist.h"
+
+namespace msk {
+namespace {
+SimTK::Vec3 ToVec3(const Vec3d& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
+SimTK::Rotation AxisRotation(double angle, const SimTK::UnitVec3& axis) { return SimTK::Rotation(angle, axis); }
+}  // namespace
+
+CoupledWrist::CoupledWrist(const CoupledWristSpec& spec)
+    : spec_(spec),
+      a1_(ToVec3(spec.radiocarpal_deviation_axis)),
+      a3_(ToVec3(spec.radiocarpal_flexion_axis)),
+      b1_(ToVec3(spec.hand_deviation_axis)),
+      b2_(ToVec3(spec.hand_flexion_axis)),
+      p_off_(ToVec3(spec.hand_origin_in_proximal_row)),
+      g_(spec.hand_deviation_coupling_x, spec.hand_deviation_coupling_y) {}
+
+CoupledWrist::Kinematics CoupledWrist::Evaluate(double dev, double flex) const {
+  const double k = spec_.radiocarpal_flexion_ratio, k2 = spec_.hand_flexion_ratio;
+  const SimTK::Rotation R1 = AxisRotation(dev, a1_);
+  const SimTK::Rotation R_FP = R1 * AxisRotation(k * flex, a3_);
+  const SimTK::Rotation R_Pb = AxisRotation(g_.Value(dev), b1_);
+  const SimTK::Rotation R_FM = R_FP * R_Pb * AxisRotation(k2 * flex, b2_);
+  const SimTK::Vec3 r = R_FP * p_off_;
+  const SimTK::Vec3 e3 = R1 * SimTK::Vec3(a3_);
+  const SimTK::Vec3 c1 = R_FP * SimTK::Vec3(b1_);
+  const SimTK::Vec3 c2 = (R_FP * R_Pb) * SimTK::Vec3(b2_);
+  const double gp = g_.Derivative(dev);
+  Kinematics out;
+  out.R_FP = R_FP;
+  out.X_FM = SimTK::Transform(R_FM, r);
+  out.w_dev = SimTK::Vec3(a1_);
+  out.w_flex = k * e3;
+  out.H_dev = SimTK::SpatialVec(out.w_dev + gp * c1, out.w_dev % r);
+  out.H_flex = SimTK::SpatialVec(out.w_flex + k2 * c2, out.w_flex % r);
+  return out;
+}
+
+CoupledWrist::HDotColumns CoupledWrist::EvaluateHDot(double dev, double flex, double ddev, double dflex) const {
+  const double k = spec_.radiocarpal_flexion_ratio, k2 = spec_.hand_flexion_ratio;
+  const SimTK::Rotation R1 = AxisRotation(dev, a1_);
+  const SimTK::Rotation R_FP = R1 * AxisRotation(k * flex, a3_);
+  const SimTK::Rotation R_Pb = AxisRotation(g_.Value(dev), b1_);
+  const SimTK::Vec3 a1(a1_);
+  const SimTK::Vec3 r = R_FP * p_off_;
+  const SimTK::Vec3 e3 = R1 * SimTK::Vec3(a3_);
+  const SimTK::Vec3 c1 = R_FP * SimTK::Vec3(b1_);
+  const SimTK::Vec3 c2 = (R_FP * R_Pb) * SimTK::Vec3(b2_);
+  const double gp = g_.Derivative(dev), gpp = g_.SecondDerivative(dev);
+  const SimTK::Vec3 w1 = a1 * ddev;                  // ω of Rot(a1,dev)
+  const SimTK::Vec3 wP = w1 + k * e3 * dflex;        // ω_P
+  const SimTK::Vec3 de3 = w1 % e3;
+  const SimTK::Vec3 dr = wP % r;
+  const SimTK::Vec3 dc1 = wP % c1;
+  const SimTK::Vec3 dc2 = (wP + gp * ddev * c1) % c2;
+  // d/dt of the H columns.
+  const SimTK::Vec3 dHd_w = gpp * ddev * c1 + gp * dc1;
+  const SimTK::Vec3 dHd_v = a1 % dr;
+  const SimTK::Vec3 dHf_w = k * de3 + k2 * dc2;
+  const SimTK::Vec3 dHf_v = k * (de3 % r + e3 % dr);
+  return {SimTK::SpatialVec(dHd_w, dHd_v), SimTK::SpatialVec(dHf_w, dHf_v)};
+}
+
+CoupledWristMobilizer::CoupledWristMobilizer(SimTK::SimbodyMatterSubsystem& matter, const CoupledWrist& wrist)
+    : Implementation(matter, 2, 2, 0), wrist_(wrist) {}
+
+SimTK::Transform CoupledWristMobilizer::calcMobilizerTransformFromQ(const SimTK::State&, int nq,
+                                                                    const SimTK::Real* q) const {
+  return wrist_.Evaluate(q[0], q[1]).X_FM;
+}
+
+SimTK::SpatialVec CoupledWristMobilizer::multiplyByHMatrix(const SimTK::State& s, int nu, const SimTK::Real* u) const {
+  const SimTK::Vector q = getQ(s);
+  const auto k = wrist_.Evaluate(q[0], q[1]);
+  return k.H_dev * u[0] + k.H_flex * u[1];
+}
+
+void CoupledWristMobilizer::multiplyByHTranspose(const SimTK::State& s, const SimTK::SpatialVec& F, int nu,
+                                                 SimTK::Real* f) const {
+  const SimTK::Vector q = getQ(s);
+  const auto k = wrist_.Evaluate(q[0], q[1]);
+  f[0] = ~k.H_dev[0] * F[0] + ~k.H_dev[1] * F[1];
+  f[1] = ~k.H_flex[0] * F[0] + ~k.H_flex[1] * F[1];
+}
+
+SimTK::SpatialVec CoupledWristMobilizer::multiplyByHDotMatrix(const SimTK::State& s, int nu,
+                                                              const SimTK::Real* u) const {
+  const SimTK::Vector q = getQ(s), qd = getU(s);
+  const auto hd = wrist_.EvaluateHDot(q[0], q[1], qd[0], qd[1]);
+  return hd.dev * u[0] + hd.flex * u[1];
+}
+
+void CoupledWristMobilizer::multiplyByHDotTranspose(const SimTK::State& s, const SimTK::SpatialVec& F, int nu,
+                                                    SimTK::Real* f) const {
+  const SimTK::Vector q = getQ(s), qd = getU(s);
+  const auto hd = wrist_.EvaluateHDot(q[0], q[1], qd[0], qd[1]);
+  f[0] = ~hd.dev[0] * F[0] + ~hd.dev[1] * F[1];
+  f[1] = ~hd.flex[0] * F[0] + ~hd.flex[1] * F[1];
+}
+
+}  // namespace msk

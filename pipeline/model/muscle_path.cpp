@@ -1,0 +1,146 @@
+#include "pipeline/model/muscle_path.h"
+
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace msk {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+
+double Cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+
+// Reduces an angle into [lo, lo + 2π).
+double Reduce(double a, double lo) {
+  a = std::fmod(a - lo, kTwoPi);
+  if (a < 0) a += kTwoPi;
+  return a + lo;
+}
+
+}  // namespace
+
+WrapResult WrapCylinder(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Transform& X_GC, double R,
+                        int sense) {
+  WrapResult out;
+  const SimTK::Vec3 p = ~X_GC * P, s = ~X_GC * S;
+  const double rho_p = std::hypot(p[0], p[1]), rho_s = std::hypot(s[0], s[1]);
+  const double dx = s[0] - p[0], dy = s[1] - p[1];
+  const double d2 = std::hypot(dx, dy);
+  out.length = (S - P).norm();
+  if (rho_p <= R || rho_s <= R || d2 < 1e-12) return out;  // inside, or along the axis: no wrap
+  // Signed distance of the axis from the directed planar line P→S (+ = left).
+  const double d = Cross2(dx, dy, -p[0], -p[1]) / d2;
+  const double sd = sense * d;
+  const double beta_p = std::acos(R / rho_p), beta_s = std::acos(R / rho_s);
+  const double a1 = std::atan2(p[1], p[0]) + sense * beta_p;
+  const double a2 = std::atan2(s[1], s[0]) - sense * beta_s;
+  double phi = sense * (a2 - a1);
+  if (sd > 0) {
+    // The axis is on the wanted side: wrap only if the segment cuts the circle.
+    phi = Reduce(phi, -kPi);
+    if (phi <= 0) return out;
+  } else {
+    // Wrong side (or through the axis): the path is forced round the wanted side.
+    phi = Reduce(phi, 0.0);
+  }
+  const double lp = std::sqrt(rho_p * rho_p - R * R), ls = std::sqrt(rho_s * rho_s - R * R);
+  const double Lp = lp + R * phi + ls;
+  const double dz = s[2] - p[2];
+  out.active = true;
+  out.angle = phi;
+  out.length = std::sqrt(Lp * Lp + dz * dz);
+  const double z1 = p[2] + dz * lp / Lp, z2 = p[2] + dz * (lp + R * phi) / Lp;
+  out.t1 = X_GC * SimTK::Vec3(R * std::cos(a1), R * std::sin(a1), z1);
+  out.t2 = X_GC * SimTK::Vec3(R * std::cos(a2), R * std::sin(a2), z2);
+  return out;
+}
+
+WrapResult WrapSphere(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Vec3& C, double R) {
+  WrapResult out;
+  out.length = (S - P).norm();
+  const SimTK::Vec3 rp = P - C, rs = S - C;
+  const double rho_p = rp.norm(), rho_s = rs.norm();
+  if (rho_p <= R || rho_s <= R) return out;
+  const SimTK::Vec3 n = rp % rs;
+  const double nn = n.norm();
+  const SimTK::Vec3 e1 = rp / rho_p;
+  SimTK::Vec3 e2;
+  if (nn > 1e-14 * rho_p * rho_s) {
+    e2 = (n / nn) % e1;  // in the plane, towards S
+  } else {
+    e2 = SimTK::Vec3(SimTK::UnitVec3(e1).perp());  // P, C, S collinear: any great circle
+  }
+  const double theta_s = std::atan2(~rs * e2, ~rs * e1);  // in [0, π]
+  const double beta_p = std::acos(R / rho_p), beta_s = std::acos(R / rho_s);
+  const double phi = theta_s - beta_p - beta_s;
+  if (phi <= 0) return out;
+  out.active = true;
+  out.angle = phi;
+  out.length = std::sqrt(rho_p * rho_p - R * R) + R * phi + std::sqrt(rho_s * rho_s - R * R);
+  const double a1 = beta_p, a2 = theta_s - beta_s;
+  out.t1 = C + R * (std::cos(a1) * e1 + std::sin(a1) * e2);
+  out.t2 = C + R * (std::cos(a2) * e1 + std::sin(a2) * e2);
+  return out;
+}
+
+MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSpec>& surfaces) {
+  for (const auto& pt : muscle.path)
+    points_.push_back({pt.frame, SimTK::Vec3(pt.location[0], pt.location[1], pt.location[2])});
+  MSK_DEMAND(points_.size() >= 2, "a muscle path needs at least two points");
+  segment_wrap_.resize(points_.size() - 1);
+  for (const auto& w : muscle.wraps) {
+    const WrapSurfaceSpec& ws = surfaces.at(w.surface);
+    Wrap& sw = segment_wrap_.at(w.segment);
+    sw.present = true;
+    sw.type = ws.type;
+    sw.frame = ws.frame;
+    SimTK::Mat33 R;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) R(i, k) = ws.pose.rotation[i][k];
+    sw.pose = SimTK::Transform(SimTK::Rotation(R, true),
+                               SimTK::Vec3(ws.pose.origin[0], ws.pose.origin[1], ws.pose.origin[2]));
+    sw.radius = ws.radius;
+    sw.sense = w.sense;
+    sw.index = num_wraps_++;
+  }
+}
+
+PathGeometry MusclePath::Evaluate(const FramePoses& X) const {
+  PathGeometry g;
+  g.wrap_angle.assign(num_wraps_, 0.0);
+  g.nodes.reserve(points_.size() + 2 * num_wraps_);
+  const auto at = [&](size_t i) { return X[static_cast<int>(points_[i].frame)] * points_[i].location; };
+  SimTK::Vec3 prev = at(0);
+  g.nodes.push_back({points_[0].frame, prev});
+  for (size_t i = 0; i + 1 < points_.size(); ++i) {
+    const SimTK::Vec3 next = at(i + 1);
+    const Wrap& w = segment_wrap_[i];
+    WrapResult r;
+    r.length = (next - prev).norm();
+    if (w.present) {
+      const SimTK::Transform X_GS = X[static_cast<int>(w.frame)] * w.pose;
+      r = w.type == WrapType::kCylinder ? WrapCylinder(prev, next, X_GS, w.radius, w.sense)
+                                        : WrapSphere(prev, next, X_GS.p(), w.radius);
+      const SimTK::Vec3 pl = ~X_GS * prev, nl = ~X_GS * next;
+      const double rp = w.type == WrapType::kCylinder ? std::hypot(pl[0], pl[1]) : pl.norm();
+      const double rn = w.type == WrapType::kCylinder ? std::hypot(nl[0], nl[1]) : nl.norm();
+      if (rp <= w.radius || rn <= w.radius) g.degenerate = true;
+    }
+    if (r.active) {
+      g.straight.push_back(1);
+      g.nodes.push_back({w.frame, r.t1});
+      g.straight.push_back(0);
+      g.nodes.push_back({w.frame, r.t2});
+      g.wrap_angle[w.index] = r.angle;
+    }
+    g.straight.push_back(1);
+    g.nodes.push_back({points_[i + 1].frame, next});
+    g.length += r.length;
+    prev = next;
+  }
+  return g;
+}
+
+}  // namespace msk

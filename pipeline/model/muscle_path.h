@@ -1,0 +1,74 @@
+// Muscle paths: via points on the arm's frames plus at most one wrap surface
+// per straight segment (cylinder or sphere), docs/model.md "Muscle paths".
+//
+// Geometry (all in ground, [m]):
+//   * cylinder (axis z of its frame, radius R, winding sense s = ±1): the
+//     shortest path from P to S that passes the axis with the given sense
+//     (counter-clockwise about +z for s = +1). Unrolled on the cylinder the
+//     wrapped path is one straight line, so
+//       l = sqrt(L_p² + Δz²),  L_p = √(ρ_P² − R²) + R·φ + √(ρ_S² − R²)
+//     (ρ = distance from the axis, φ = arc angle, Δz = axial rise). The wrap is
+//     off when the straight segment already clears the cylinder on the right
+//     side; at lift-off φ → 0 and l is C¹.
+//   * sphere (radius R, centre C): the great-circle path in the plane (P, S, C)
+//     on the shorter side; active when the segment cuts the sphere (φ > 0).
+// A path's length is the sum over its pieces; its lengthening speed is
+// Σ_straight u·(v_end − v_start) with the tangent points taken as material
+// points of the wrap body (the envelope theorem: sliding of the contact
+// points does not change the length to first order). Tension T is applied
+// as point forces T·u at both ends of every straight piece, which gives
+// generalised forces −T·∂l/∂q (virtual work), i.e. moment arms −∂l/∂q.
+#pragma once
+
+#include "pipeline/model/simbody_guard.h"
+
+#include <array>
+#include <vector>
+
+#include "pipeline/model/model_spec.h"
+
+namespace msk {
+
+// Pose of every ModelFrame in ground at one configuration.
+using FramePoses = std::array<SimTK::Transform, kNumModelFrames>;
+
+struct WrapResult {
+  bool active = false;
+  SimTK::Vec3 t1, t2;  // tangent points in ground (valid when active)
+  double length = 0;   // P → (T1 → T2) → S [m]
+  double angle = 0;    // arc angle φ [rad] (0 when inactive)
+};
+// P, S: segment ends in ground; X_GC: cylinder frame in ground.
+WrapResult WrapCylinder(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Transform& X_GC, double radius,
+                        int sense);
+WrapResult WrapSphere(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Vec3& center, double radius);
+
+struct PathNode {
+  ModelFrame frame = ModelFrame::kGround;
+  SimTK::Vec3 p_G;  // [m]
+};
+
+struct PathGeometry {
+  double length = 0;              // musculotendon length l_mt [m]
+  std::vector<PathNode> nodes;    // via points and active tangent points, in order
+  std::vector<char> straight;     // straight[i]: piece node i → i+1 is a line (else an arc)
+  std::vector<double> wrap_angle; // per SegmentWrapSpec of the muscle: φ [rad]
+  bool degenerate = false;        // a path point inside a wrap surface (wrap then ignored)
+};
+
+class MusclePath {
+ public:
+  MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSpec>& surfaces);
+  PathGeometry Evaluate(const FramePoses& poses) const;
+  int num_points() const { return static_cast<int>(points_.size()); }
+
+ private:
+  struct Point { ModelFrame frame; SimTK::Vec3 location; };
+  struct Wrap { bool present = false; WrapType type = WrapType::kCylinder; ModelFrame frame = ModelFrame::kGround;
+                SimTK::Transform pose; double radius = 0; int sense = 1; int index = -1; };
+  std::vector<Point> points_;
+  std::vector<Wrap> segment_wrap_;  // one per segment
+  int num_wraps_ = 0;
+};
+
+}  // namespace msk
