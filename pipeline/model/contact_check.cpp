@@ -46,6 +46,26 @@ double FirstContactHeight(const PegHoleGeometry& g, const ContactParameters& prm
   return std::nan("");
 }
 
+// Constant horizontal force on the peg's body origin that rises linearly from
+// zero over `ramp` seconds, so a friction check starts from rest in contact
+// (a step force would set the peg sliding before the normal force builds up).
+class RampedLateralForce : public SimTK::Force::Custom::Implementation {
+ public:
+  RampedLateralForce(const SimTK::MobilizedBody& body, SimTK::Vec3 force, double ramp)
+      : body_(body), force_(force), ramp_(ramp) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    const double f = ramp_ > 0 ? std::min(1.0, s.getTime() / ramp_) : 1.0;
+    body_.applyForceToBodyPoint(s, SimTK::Vec3(0), f * force_, body_forces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  SimTK::MobilizedBody body_;
+  SimTK::Vec3 force_;
+  double ramp_;
+};
+
 }  // namespace
 
 void ContactCheckOptions::validate() const {
@@ -59,10 +79,13 @@ void ContactCheckOptions::validate() const {
   Require(push_force >= 0, "push_force", "a force >= 0 [N]", push_force);
   Require(true, "lateral_force_x", "a finite force [N]", lateral_force_x);
   Require(true, "lateral_force_y", "a finite force [N]", lateral_force_y);
+  Require(lateral_ramp_time >= 0, "lateral_ramp_time", "a time >= 0 [s]", lateral_ramp_time);
   Require(gravity >= 0, "gravity", "an acceleration >= 0 [m/s^2]", gravity);
   Require(push_force > 0 || gravity > 0, "push_force", "push_force > 0 or gravity > 0",
           push_force);
   Require(accuracy > 0 && accuracy < 1, "accuracy", "0 < accuracy < 1", accuracy);
+  Require(bdf_order_limit >= 1 && bdf_order_limit <= 5, "bdf_order_limit", "an order 1..5",
+          bdf_order_limit);
   Require(max_time > 0, "max_time", "a time > 0 [s]", max_time);
   Require(rest_velocity > 0, "rest_velocity", "a speed > 0 [m/s]", rest_velocity);
   Require(rest_duration >= 0, "rest_duration", "a duration >= 0 [s]", rest_duration);
@@ -117,8 +140,12 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
   PegHoleContact* contact =
       AddPegHoleContact(forces, peg, Transform(), Transform(), geometry, params);
   const double down = opt.push_force + opt.peg_mass * opt.gravity;
-  Force::ConstantForce(forces, peg, Vec3(0),
-                       Vec3(opt.lateral_force_x, opt.lateral_force_y, -down));
+  Force::ConstantForce(forces, peg, Vec3(0), Vec3(0, 0, -down));
+  if (opt.lateral_force_x != 0 || opt.lateral_force_y != 0) {
+    Force::Custom(forces, new RampedLateralForce(
+                              peg, Vec3(opt.lateral_force_x, opt.lateral_force_y, 0),
+                              opt.lateral_ramp_time));
+  }
   system.realizeTopology();
 
   State state = system.getDefaultState();
@@ -132,6 +159,7 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
 
   CPodesIntegrator integ(system, CPodes::BDF, CPodes::Newton);
   integ.setAccuracy(opt.accuracy);
+  integ.setOrderLimit(opt.bdf_order_limit);
   integ.setReturnEveryInternalStep(false);
   TimeStepper stepper(system, integ);
   try {

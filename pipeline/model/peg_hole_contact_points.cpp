@@ -126,6 +126,54 @@ void AddRimPlaneContacts(const Frame& f, double phi_low, ContactFeature feature,
   }
 }
 
+// Safety net for states far deeper than any real contact (a large implicit
+// step that lands inside the solids): the analytic features are classified for
+// depths below the capture depth only, and would otherwise report nothing, so
+// the integrator would accept a step straight through the hole block. Coarse
+// samples of the rim inside the hole block and of the top edge inside the peg
+// give one contact at the deepest sample, along its nearest face's normal, if
+// that is deeper than the capture depth and than every analytic contact.
+void AddDeepPenetrationFallback(const Frame& f, const PegHoleGeometry& g, double cap,
+                                std::vector<ContactPoint>* out) {
+  constexpr int kSamples = 64;
+  const double R = g.hole_radius;
+  double analytic = 0;
+  for (const ContactPoint& c : *out) analytic = std::max(analytic, c.depth);
+  ContactPoint best;
+  best.feature = ContactFeature::kDeepPenetration;
+  best.depth = std::max(cap, analytic);
+  bool found = false;
+  for (int i = 0; i < kSamples; ++i) {
+    const double t = kTwoPi * (i + 0.5) / kSamples;
+    const Eigen::Vector3d P = f.Rim(t);
+    const double rho = Rho(P);
+    if (P.z() < 0 && rho > R && rho < g.top_face_radius) {
+      const double d = std::min(-P.z(), rho - R);
+      if (d > best.depth) {
+        best.depth = d;
+        best.point = P;
+        best.normal = -P.z() < rho - R ? Eigen::Vector3d(0, 0, 1)
+                                       : Eigen::Vector3d(-P.x() / rho, -P.y() / rho, 0);
+        found = true;
+      }
+    }
+    const Eigen::Vector3d Q = Edge(R, t), v = Q - f.p;
+    const double s = v.dot(f.a);
+    const Eigen::Vector3d radial = v - s * f.a;
+    const double dist = radial.norm();
+    if (s > 0 && s < g.peg_length && dist < f.r && dist > 0) {
+      const double d = std::min({s, f.r - dist, g.peg_length - s});
+      if (d > best.depth) {
+        best.depth = d;
+        best.point = Q;
+        best.normal = d == s ? f.a : (d == f.r - dist ? Eigen::Vector3d(-radial / dist) : Eigen::Vector3d(-f.a));
+        found = true;
+      }
+    }
+  }
+  if (found) out->push_back(best);
+}
+
 }  // namespace
 
 const char* ContactFeatureName(ContactFeature f) {
@@ -136,6 +184,7 @@ const char* ContactFeatureName(ContactFeature f) {
     case ContactFeature::kEdgeSide: return "edge-side";
     case ContactFeature::kEdgeBottomFace: return "edge-bottom-face";
     case ContactFeature::kEdgeEdge: return "edge-edge";
+    case ContactFeature::kDeepPenetration: return "deep-penetration";
   }
   return "?";
 }
@@ -271,7 +320,7 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
       const Eigen::Vector3d P = f.Rim(phi), Q = Edge(R, psi);
       const Eigen::Vector3d w = Q - P;
       const double delta = w.norm();
-      if (!(delta > 0) || delta > 4 * cap) continue;
+      if (!(delta > 0) || delta > 20 * cap) continue;
       const Eigen::Vector3d n = w / delta;
       const Eigen::Vector3d e_rho(std::cos(psi), std::sin(psi), 0);
       const double tol = 1e-12;
@@ -288,6 +337,7 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
       accepted.push_back(phi);
     }
   }
+  AddDeepPenetrationFallback(f, g, cap, &out);
   return out;
 }
 

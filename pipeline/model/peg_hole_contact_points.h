@@ -24,6 +24,12 @@
 //                  normal cones (n.z >= 0, n.e_rho <= 0 for the hole edge;
 //                  n.a >= 0, n.e_r <= 0 for the peg rim; the Gauss-map test of
 //                  edge-edge contact for convex edges); delta = |Q - P|.
+//   kDeepPenetration safety net, only for depths beyond capture_depth (a large
+//                  implicit step that lands inside the solids, where the
+//                  classification above no longer applies): the deepest of 64
+//                  rim / edge samples inside the other solid, along the
+//                  normal of its nearest face, so the step sees a huge force
+//                  and is rejected instead of passing through the hole block.
 // Rim-plane contacts add two companion points at +-120 degrees along the rim
 // when they also penetrate, so a level peg standing on a plane is carried by
 // a tripod instead of one jumping point; on a tilted rim they stay clear.
@@ -49,6 +55,7 @@ enum class ContactFeature {
   kEdgeSide,
   kEdgeBottomFace,
   kEdgeEdge,
+  kDeepPenetration,
 };
 const char* ContactFeatureName(ContactFeature f);
 
