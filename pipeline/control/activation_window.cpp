@@ -100,4 +100,31 @@ WindowActivation ActivationAfterWindow(double excitation, double activation, dou
   return out;
 }
 
+double ExcitationForActivation(double target, double activation, double horizon,
+                               const ActivationDynamics& d, double u_lo, double u_hi) {
+  MSK_DEMAND(u_lo < u_hi && u_lo > -1.0 / 3.0, "bad excitation bracket");
+  MSK_DEMAND(std::isfinite(target), "non-finite target activation");
+  if (std::isinf(horizon)) return std::clamp(target, u_lo, u_hi);
+  MSK_DEMAND(horizon > 0, "the inverse activation map needs a window > 0");
+  const double a0 = std::clamp(activation, d.minimum_activation, 1.0);
+  if (target == a0 && a0 >= u_lo && a0 <= u_hi) return a0;
+  auto f = [&](double u) { return ActivationAfterWindow(u, a0, horizon, d, false); };
+  double lo = u_lo, hi = u_hi;
+  if (f(lo).activation >= target) return lo;
+  if (f(hi).activation <= target) return hi;
+  // Start from the linearised response a₁ ≈ a₀ + (u − a₀)(1 − e^{−T/τ}).
+  double u = std::clamp(a0 + (target - a0) / std::max(f(a0).slope, 1e-3), lo, hi);
+  for (int it = 0; it < 100; ++it) {
+    const WindowActivation w = f(u);
+    const double r = w.activation - target;
+    if (std::abs(r) <= 1e-14) return u;
+    (r > 0 ? hi : lo) = u;
+    double next = w.slope > 0 ? u - r / w.slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (hi - lo <= 1e-15) return next;
+    u = next;
+  }
+  return u;
+}
+
 }  // namespace msk

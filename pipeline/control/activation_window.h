@@ -46,4 +46,12 @@ WindowActivation ActivationAfterWindow(double excitation, double activation, dou
                                        const ActivationDynamics& dynamics,
                                        bool clamp_excitation = true);
 
+// The inverse map: the excitation u ∈ [u_lo, u_hi] that, held over T (finite, > 0), takes
+// the activation from a₀ to `target` (T = +∞: u = target). a(t+T; u) is continuous and
+// strictly increasing in u (unclamped form), so u is found by Newton steps safeguarded by
+// bisection, to |a(t+T; u) − target| ≤ 1e-14. A target outside [a(u_lo), a(u_hi)] returns
+// the nearer bound. a₀ = target gives u = a₀ exactly.
+double ExcitationForActivation(double target, double activation, double horizon,
+                               const ActivationDynamics& dynamics, double u_lo, double u_hi);
+
 }  // namespace msk

@@ -12,22 +12,30 @@
 namespace msk {
 namespace {
 
-// x(u) = d − C·a(u) and everything needed for residuals and Jacobians.
+// x = d − C·a⁺ and the map from the optimised variables v to (a⁺, ∂a⁺/∂v).
 struct EliminatedProblem {
   Eigen::MatrixXd C;        // [n_q × n_m]
   Eigen::VectorXd d;        // [n_q]
   Eigen::MatrixXd reserve;  // B_r·diag(T_o), for the constraint check
+  Eigen::VectorXd lower, upper;  // bounds of v
+  MuscleCost cost = MuscleCost::kActivation;
   const StaticOptimizationProblem* p = nullptr;
 
-  // a(t+T; u) and ∂a/∂u, continued smoothly outside [a_min, 1] (activation_window.h) so the
-  // free-set subproblems have no kinks there; u is kept in [−0.25, 2] (far outside the box,
-  // where only the direction towards a subproblem minimiser matters).
-  void Activation(const double* u, Eigen::VectorXd* a, Eigen::VectorXd* slope) const {
+  // kActivation: v = a⁺. kExcitation: v = u and a⁺ = a(t+T; u), continued smoothly outside
+  // [a_min, 1] (activation_window.h) so the free-set subproblems have no kinks there; u is
+  // kept in [−0.25, 2] (far outside the box, where only the direction towards a subproblem
+  // minimiser matters).
+  void Activation(const double* v, Eigen::VectorXd* a, Eigen::VectorXd* slope) const {
     const int n = p->num_muscles();
     a->resize(n);
     slope->resize(n);
     for (int i = 0; i < n; ++i) {
-      const double ui = std::clamp(u[i], -0.25, 2.0);
+      if (cost == MuscleCost::kActivation) {
+        (*a)[i] = v[i];
+        (*slope)[i] = 1;
+        continue;
+      }
+      const double ui = std::clamp(v[i], -0.25, 2.0);
       const WindowActivation w = ActivationAfterWindow(ui, p->activation[i], p->horizon,
                                                        p->activation_dynamics[i], false);
       (*a)[i] = w.activation;
@@ -62,9 +70,10 @@ void CheckProblem(const StaticOptimizationProblem& p) {
   if (!(p.horizon > 0)) throw InputError("", "horizon", "expected a look-ahead window > 0 s");
 }
 
-EliminatedProblem Eliminate(const StaticOptimizationProblem& p) {
+EliminatedProblem Eliminate(const StaticOptimizationProblem& p, const StaticOptimizationOptions& o) {
   EliminatedProblem e;
   e.p = &p;
+  e.cost = o.muscle_cost;
   e.reserve = p.qddot_per_reserve * p.reserve_optimal_torque.asDiagonal();
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(e.reserve);
   if (!lu.isInvertible())
@@ -72,15 +81,30 @@ EliminatedProblem Eliminate(const StaticOptimizationProblem& p) {
                          "coordinates (B_r·T_o is singular)");
   e.C = lu.solve(p.qddot_per_force * p.force_slope.asDiagonal());
   e.d = lu.solve(p.qddot_target - p.qddot_passive - p.qddot_per_force * p.force_offset);
+  const int nm = p.num_muscles();
+  e.lower.resize(nm);
+  e.upper.resize(nm);
+  for (int i = 0; i < nm; ++i) {
+    if (o.muscle_cost == MuscleCost::kExcitation) {
+      e.lower[i] = o.excitation_min;
+      e.upper[i] = o.excitation_max;
+    } else {
+      // u ↦ a⁺ is increasing: the box on u is a box on a⁺.
+      e.lower[i] = ActivationAfterWindow(o.excitation_min, p.activation[i], p.horizon,
+                                         p.activation_dynamics[i], false).activation;
+      e.upper[i] = ActivationAfterWindow(o.excitation_max, p.activation[i], p.horizon,
+                                         p.activation_dynamics[i], false).activation;
+    }
+  }
   return e;
 }
 
-// Residuals [u; x(u)] as a function of the free excitations only; the others are held at
+// Residuals [v; x(v)] as a function of the free variables only; the others are held at
 // their bounds (the active set).
 class FreeSetCost : public ceres::CostFunction {
  public:
-  FreeSetCost(const EliminatedProblem& e, std::vector<int> free, Eigen::VectorXd u_fixed)
-      : e_(e), free_(std::move(free)), u_(std::move(u_fixed)) {
+  FreeSetCost(const EliminatedProblem& e, std::vector<int> free, Eigen::VectorXd v_fixed)
+      : e_(e), free_(std::move(free)), v_(std::move(v_fixed)) {
     nm_ = e.p->num_muscles();
     nq_ = e.p->num_coordinates();
     set_num_residuals(nm_ + nq_);
@@ -89,11 +113,11 @@ class FreeSetCost : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    Eigen::VectorXd u = u_;
-    for (size_t k = 0; k < free_.size(); ++k) u[free_[k]] = parameters[0][k];
+    Eigen::VectorXd v = v_;
+    for (size_t k = 0; k < free_.size(); ++k) v[free_[k]] = parameters[0][k];
     Eigen::VectorXd a, slope;
-    e_.Activation(u.data(), &a, &slope);
-    for (int i = 0; i < nm_; ++i) residuals[i] = u[i];
+    e_.Activation(v.data(), &a, &slope);
+    for (int i = 0; i < nm_; ++i) residuals[i] = v[i];
     Eigen::Map<Eigen::VectorXd>(residuals + nm_, nq_) = e_.d - e_.C * a;
     if (jacobians && jacobians[0]) {
       const int nf = static_cast<int>(free_.size());
@@ -112,28 +136,37 @@ class FreeSetCost : public ceres::CostFunction {
  private:
   const EliminatedProblem& e_;
   std::vector<int> free_;
-  Eigen::VectorXd u_;
+  Eigen::VectorXd v_;
   int nm_ = 0, nq_ = 0;
 };
 
-// ∇(½‖u‖² + ½‖x(u)‖²) = u − diag(∂a/∂u)·Cᵀ·x(u).
-Eigen::VectorXd Gradient(const EliminatedProblem& e, const Eigen::VectorXd& u) {
+// ∇(½‖v‖² + ½‖x(v)‖²) = v − diag(∂a⁺/∂v)·Cᵀ·x(v).
+Eigen::VectorXd Gradient(const EliminatedProblem& e, const Eigen::VectorXd& v) {
   Eigen::VectorXd a, slope;
-  e.Activation(u.data(), &a, &slope);
+  e.Activation(v.data(), &a, &slope);
   const Eigen::VectorXd x = e.d - e.C * a;
-  return u - slope.asDiagonal() * (e.C.transpose() * x);
+  return v - slope.asDiagonal() * (e.C.transpose() * x);
 }
 
-double KktResidual(const EliminatedProblem& e, const Eigen::VectorXd& u,
-                   const StaticOptimizationOptions& o) {
-  const Eigen::VectorXd g = Gradient(e, u);
+double KktResidual(const EliminatedProblem& e, const Eigen::VectorXd& v) {
+  const Eigen::VectorXd g = Gradient(e, v);
   double worst = 0;
-  for (Eigen::Index i = 0; i < u.size(); ++i) {
-    // Projected gradient: u − Π(u − g).
-    const double projected = u[i] - std::clamp(u[i] - g[i], o.excitation_min, o.excitation_max);
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    // Projected gradient: v − Π(v − g).
+    const double projected = v[i] - std::clamp(v[i] - g[i], e.lower[i], e.upper[i]);
     worst = std::max(worst, std::abs(projected));
   }
   return worst;
+}
+
+// Excitation → optimised variable.
+Eigen::VectorXd ToVariable(const EliminatedProblem& e, const Eigen::VectorXd& u) {
+  if (e.cost == MuscleCost::kExcitation) return u;
+  Eigen::VectorXd a, slope;
+  EliminatedProblem ex = e;
+  ex.cost = MuscleCost::kExcitation;
+  ex.Activation(u.data(), &a, &slope);
+  return a;
 }
 
 }  // namespace
@@ -153,28 +186,19 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   CheckProblem(problem);
   const int nm = problem.num_muscles();
   MSK_DEMAND(warm_start.size() == nm, "warm start has the wrong size");
-  const EliminatedProblem e = Eliminate(problem);
+  const EliminatedProblem e = Eliminate(problem, options);
 
-  Eigen::VectorXd u = warm_start;
+  Eigen::VectorXd v = warm_start;
   for (int i = 0; i < nm; ++i)
-    u[i] = std::isfinite(u[i]) ? std::clamp(u[i], options.excitation_min, options.excitation_max)
-                               : options.excitation_min;
-  const double lo = options.excitation_min, hi = options.excitation_max;
+    v[i] = std::isfinite(v[i]) ? std::clamp(v[i], e.lower[i], e.upper[i]) : e.lower[i];
 
-  // Primal active-set method. Ceres' own bounds only project each LM step onto the box,
-  // which stalls short of the KKT point when bounds are active (measured on a planted
-  // problem: "CONVERGENCE" with a projected gradient of 1.7e-2). Here Ceres solves the
-  // unconstrained problem in the free excitations; the outer loop adds a blocking bound
-  // (after a feasible step towards the subproblem's minimiser) or releases the bound whose
-  // multiplier has the wrong sign, until the KKT conditions hold. The active set starts
-  // from the warm start (excitations exactly at a bound whose gradient pushes outward), so
-  // consecutive windows usually need one subproblem.
-  std::vector<int> state(nm, 0);  // −1 at lower bound, +1 at upper, 0 free
+  // Primal active-set method (header): state −1 at the lower bound, +1 at the upper, 0 free.
+  std::vector<int> state(nm, 0);
   {
-    const Eigen::VectorXd g = Gradient(e, u);
+    const Eigen::VectorXd g = Gradient(e, v);
     for (int i = 0; i < nm; ++i) {
-      if (u[i] == lo && g[i] > 0) state[i] = -1;
-      if (u[i] == hi && g[i] < 0) state[i] = +1;
+      if (v[i] == e.lower[i] && g[i] > 0) state[i] = -1;
+      if (v[i] == e.upper[i] && g[i] < 0) state[i] = +1;
     }
   }
   ceres::Solver::Options so;
@@ -188,9 +212,9 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
-  // The subproblems are nearly linear least squares: start with a huge trust region so the
-  // first LM steps are Gauss–Newton steps (Ceres' default radius 1e4 damps them and
-  // converges linearly, stopping on the function tolerance with gradients ~1e-9).
+  // The subproblems are (nearly) linear least squares: start with a huge trust region so
+  // the LM steps are Gauss–Newton steps (Ceres' default radius 1e4 damps them and converges
+  // linearly, stopping on the function tolerance with gradients ~1e-9).
   so.initial_trust_region_radius = 1e12;
   so.max_trust_region_radius = 1e16;
 
@@ -200,16 +224,16 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   for (int outer = 0; outer < max_outer && !kkt; ++outer) {
     std::vector<int> free;
     for (int i = 0; i < nm; ++i) {
-      if (state[i] == -1) u[i] = lo;
-      if (state[i] == +1) u[i] = hi;
+      if (state[i] == -1) v[i] = e.lower[i];
+      if (state[i] == +1) v[i] = e.upper[i];
       if (state[i] == 0) free.push_back(i);
     }
-    Eigen::VectorXd target = u;
+    Eigen::VectorXd target = v;
     if (!free.empty()) {
       Eigen::VectorXd z(free.size());
-      for (size_t k = 0; k < free.size(); ++k) z[k] = u[free[k]];
+      for (size_t k = 0; k < free.size(); ++k) z[k] = v[free[k]];
       ceres::Problem cp;
-      cp.AddResidualBlock(new FreeSetCost(e, free, u), nullptr, z.data());
+      cp.AddResidualBlock(new FreeSetCost(e, free, v), nullptr, z.data());
       ceres::Solver::Summary summary;
       ceres::Solve(so, &cp, &summary);
       ++subproblems;
@@ -220,28 +244,28 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
       inner_converged = summary.termination_type == ceres::CONVERGENCE;
       for (size_t k = 0; k < free.size(); ++k) target[free[k]] = z[k];
     }
-    // Step from the feasible u towards the subproblem's minimiser, stopping at the first
-    // bound it would cross; that excitation joins the active set.
+    // Step from the feasible v towards the subproblem's minimiser, stopping at the first
+    // bound it would cross; that variable joins the active set.
     double alpha = 1;
     int blocking = -1;
     for (int i : free) {
-      const double step = target[i] - u[i];
-      if (target[i] < lo && step < 0) {
-        const double ai = (lo - u[i]) / step;
+      const double step = target[i] - v[i];
+      if (target[i] < e.lower[i] && step < 0) {
+        const double ai = (e.lower[i] - v[i]) / step;
         if (ai < alpha) { alpha = ai; blocking = i; }
-      } else if (target[i] > hi && step > 0) {
-        const double ai = (hi - u[i]) / step;
+      } else if (target[i] > e.upper[i] && step > 0) {
+        const double ai = (e.upper[i] - v[i]) / step;
         if (ai < alpha) { alpha = ai; blocking = i; }
       }
     }
     if (blocking >= 0) {
-      for (int i : free) u[i] = std::clamp(u[i] + alpha * (target[i] - u[i]), lo, hi);
-      state[blocking] = target[blocking] < lo ? -1 : +1;
+      for (int i : free) v[i] = std::clamp(v[i] + alpha * (target[i] - v[i]), e.lower[i], e.upper[i]);
+      state[blocking] = target[blocking] < e.lower[blocking] ? -1 : +1;
       continue;
     }
-    u = target;
-    // Multipliers of the active bounds: ∂(½cost)/∂uᵢ must point out of the box.
-    const Eigen::VectorXd g = Gradient(e, u);
+    v = target;
+    // Multipliers of the active bounds: ∂(½cost)/∂vᵢ must point out of the box.
+    const Eigen::VectorXd g = Gradient(e, v);
     int release = -1;
     double worst = 0;
     for (int i = 0; i < nm; ++i) {
@@ -254,15 +278,27 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
     }
     kkt = true;
   }
+
   StaticOptimizationResult r;
-  r.excitation = u;
   Eigen::VectorXd slope;
-  e.Activation(u.data(), &r.predicted_activation, &slope);
+  e.Activation(v.data(), &r.predicted_activation, &slope);
+  if (options.muscle_cost == MuscleCost::kExcitation) {
+    r.excitation = v;
+  } else {
+    r.excitation.resize(nm);
+    for (int i = 0; i < nm; ++i) {
+      if (state[i] == -1) r.excitation[i] = options.excitation_min;
+      else if (state[i] == +1) r.excitation[i] = options.excitation_max;
+      else r.excitation[i] = ExcitationForActivation(v[i], problem.activation[i], problem.horizon,
+                                                     problem.activation_dynamics[i],
+                                                     options.excitation_min, options.excitation_max);
+    }
+  }
   r.reserve_control = e.d - e.C * r.predicted_activation;
   r.reserve_torque = problem.reserve_optimal_torque.cwiseProduct(r.reserve_control);
   r.predicted_force = problem.force_offset + problem.force_slope.cwiseProduct(r.predicted_activation);
-  r.cost = u.squaredNorm() + r.reserve_control.squaredNorm();
-  r.kkt_residual = KktResidual(e, u, options);
+  r.cost = v.squaredNorm() + r.reserve_control.squaredNorm();
+  r.kkt_residual = KktResidual(e, v);
   const Eigen::VectorXd qddot = problem.qddot_passive + problem.qddot_per_force * r.predicted_force +
                                 e.reserve * r.reserve_control;
   r.constraint_residual = (qddot - problem.qddot_target).cwiseAbs().maxCoeff();
@@ -277,8 +313,14 @@ double StaticOptimizationKktResidual(const StaticOptimizationProblem& problem,
                                      const Eigen::VectorXd& excitation,
                                      const StaticOptimizationOptions& options) {
   CheckProblem(problem);
-  const EliminatedProblem e = Eliminate(problem);
-  return KktResidual(e, excitation, options);
+  const EliminatedProblem e = Eliminate(problem, options);
+  return KktResidual(e, ToVariable(e, excitation));
+}
+
+const Eigen::VectorXd& StaticOptimizationVariable(const StaticOptimizationResult& result,
+                                                  const StaticOptimizationOptions& options) {
+  return options.muscle_cost == MuscleCost::kExcitation ? result.excitation
+                                                        : result.predicted_activation;
 }
 
 }  // namespace msk

@@ -1,34 +1,45 @@
 // The static optimisation of one CMC window (METHOD.md Eq. 16–17), solved with Ceres.
 //
-//   min_u,x  Σᵢ uᵢ² + Σⱼ xⱼ²
-//   s.t.     q̈(u, x) = q̈*                                            (Eq. 17)
-//            u_min ≤ uᵢ ≤ u_max                                       (default [0.02, 1])
+//   min  Σᵢ cᵢ² + Σⱼ xⱼ²
+//   s.t. q̈(u, x) = q̈*                                                (Eq. 17)
+//        u_min ≤ uᵢ ≤ u_max                                           (default [0.02, 1])
 // with the accelerations an affine map of the actuator forces at the current state
 // (positions, velocities and fiber states frozen over the window, DESIGN.md §6):
-//   q̈ = q̈₀ + B_m·F + B_r·diag(T_o)·x,        F = F_offset + F_slope ⊙ a(t+T; u)
-// where a(t+T; u) is the activation reached after holding u for the look-ahead window T
-// (activation_window.h, Eq. 1–2 in closed form), F the tendon forces [N], and the reserve
-// ("virtual") actuators produce generalised torques T_o·x [N·m] with a small optimal torque
-// T_o, so the reserve controls x are heavily penalised (Eq. 16).
+//   q̈ = q̈₀ + B_m·F + B_r·diag(T_o)·x,        F = F_offset + F_slope ⊙ a⁺,
+// a⁺ = a(t+T; u) the activation reached after holding u for the look-ahead window T
+// (activation_window.h: Eq. 1–2 in closed form), F the tendon forces [N], and reserve
+// ("virtual") actuators producing generalised torques T_o·x [N·m] with a small optimal
+// torque T_o, so the reserve controls x are heavily penalised (Eq. 16).
+//
+// Which muscle quantity is penalised, cᵢ:
+//  kActivation (default): cᵢ = a⁺ᵢ, the activation at t+T. Because u ↦ a⁺ is strictly
+//    increasing, the bounds on u are the bounds a⁺ ∈ [a(t+T; u_min), a(t+T; u_max)], and
+//    the problem is an exact, strictly convex, box-constrained QP in a⁺; u is then recovered
+//    from a⁺ by the inverse map (ExcitationForActivation). This is the classic static-
+//    optimisation criterion (Σ activation², OpenSim's StaticOptimization) evaluated where the
+//    equality is imposed.
+//  kExcitation: cᵢ = uᵢ, Eq. 16 read literally. The map u ↦ a⁺ has a kink at u = a(t)
+//    (τ_act(0.5+1.5a) up vs τ_deact/(0.5+1.5a) down), which makes the problem non-convex:
+//    its optimum never sits at u = a(t), so even a static posture cannot be held with
+//    constant activations and the excitations chatter from window to window (measured on
+//    the analytic plant, docs/cmc.md). Kept for comparison.
 //
 // Formulation as solved: B_r·diag(T_o) is square and invertible (B_r = M⁻¹ when the reserves
-// are generalised forces), so for any u the equality fixes x exactly,
-//   x(u) = d − C·a(t+T; u),  C = (B_r T_o)⁻¹ B_m diag(F_slope),
-//                            d = (B_r T_o)⁻¹ (q̈* − q̈₀ − B_m F_offset),
-// and Eq. 16–17 become a bound-constrained nonlinear least-squares problem in u alone,
-//   min_u ½‖[u; x(u)]‖²,   u ∈ [u_min, u_max]^n_m.
-// The equality constraint holds to round-off at every iterate (it is not a penalty). Were
-// a(u) affine this would be a strictly convex box-constrained QP; the activation map is
-// monotone and mildly nonlinear (with a kink at u = a(t)).
-// Solver: a primal active-set method whose subproblems (the free excitations, the others
-// held at their bounds) Ceres solves without bounds (Levenberg–Marquardt, dense QR,
-// analytic Jacobian [I; −C·diag(∂a/∂u)]). Ceres' own bound handling projects each step
-// onto the box and was measured to stop short of the optimum when bounds are active, so
-// bounds are handled by the outer loop: step towards the subproblem minimiser up to the
-// first blocking bound, or release the bound with the most negative multiplier, until the
-// KKT conditions hold (projected gradient ≤ gradient_tolerance, reported as
-// `kkt_residual`). The warm start's bounded excitations seed the active set.
-// T = +∞ gives the steady-state problem a = u (used for the initial state).
+// are generalised forces), so the equality fixes x exactly,
+//   x = d − C·a⁺,  C = (B_r T_o)⁻¹ B_m diag(F_slope),  d = (B_r T_o)⁻¹ (q̈* − q̈₀ − B_m F_offset),
+// and the problem becomes a bound-constrained least-squares problem in the n_m muscle
+// variables v (v = a⁺ or u) alone: min ½‖[c(v); d − C·a⁺(v)]‖². The equality holds to
+// round-off at every iterate (it is not a penalty).
+// Solver: a primal active-set method whose subproblems (the free variables, the others held
+// at their bounds) Ceres solves without bounds (Levenberg–Marquardt, dense QR, analytic
+// Jacobian). Ceres' own bound handling projects each step onto the box and was measured to
+// stop short of the optimum when bounds are active (projected gradient 1.7e-2 on a planted
+// problem), so bounds are handled by the outer loop: step towards the subproblem minimiser up
+// to the first blocking bound, or release the bound with the most negative multiplier, until
+// the KKT conditions hold (projected gradient ≤ gradient_tolerance, `kkt_residual`). The warm
+// start's bounded variables seed the active set. For kActivation every subproblem is linear
+// (one Gauss–Newton step).
+// T = +∞ gives the steady-state problem a⁺ = u (used for the initial state).
 //
 // Units: q̈ [rad/s²], B_m [(rad/s²)/N], B_r [(rad/s²)/(N·m)], F [N], T_o [N·m], u, x, a [-].
 #pragma once
@@ -58,7 +69,13 @@ struct StaticOptimizationProblem {
   int num_coordinates() const { return static_cast<int>(qddot_target.size()); }
 };
 
+enum class MuscleCost {
+  kActivation,  // Σ a(t+T)² + Σ x²: exact convex QP (default)
+  kExcitation,  // Σ u² + Σ x²: Eq. 16 literally, non-convex
+};
+
 struct StaticOptimizationOptions {
+  MuscleCost muscle_cost = MuscleCost::kActivation;
   double excitation_min = 0.02;      // u_min [-] (METHOD §3)
   double excitation_max = 1.0;       // u_max [-]
   int max_iterations = 100;          // Ceres LM iterations per subproblem
@@ -75,8 +92,8 @@ struct StaticOptimizationResult {
   Eigen::VectorXd reserve_torque;         // T_o ⊙ x [n_q] N·m
   Eigen::VectorXd predicted_activation;   // a(t+T; u) [n_m]
   Eigen::VectorXd predicted_force;        // F(a(t+T)) [n_m] N
-  double cost = 0;                        // Σu² + Σx² (Eq. 16)
-  double kkt_residual = 0;                // ‖projected gradient of ½cost‖∞ at u
+  double cost = 0;                        // Σc² + Σx² (c = a⁺ or u, see MuscleCost)
+  double kkt_residual = 0;                // ‖projected gradient of ½cost‖∞ at the solution
   double constraint_residual = 0;         // ‖q̈(u, x) − q̈*‖∞ [rad/s²] (round-off)
   int iterations = 0;                     // Ceres LM iterations, summed over subproblems
   int subproblems = 0;                    // active-set subproblems solved
@@ -85,15 +102,21 @@ struct StaticOptimizationResult {
   bool converged = false;                 // KKT reached and every subproblem converged
 };
 
-// Solves one window from `warm_start` (u of the previous window; clamped into the bounds).
-// Bad problem data (sizes, NaN, singular B_r) → InputError / NumericalError.
+// Solves one window. `warm_start` [n_m] is the previous window's solution in the optimised
+// variable (a⁺ for kActivation, u for kExcitation; clamped into the bounds).
+// Bad problem data (sizes, NaN) → InputError; singular B_r → NumericalError.
 StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem& problem,
                                                  const Eigen::VectorXd& warm_start,
                                                  const StaticOptimizationOptions& options = {});
 
-// ½‖[u; x(u)]‖² gradient, projected on the box: the KKT residual of `u` for `problem`.
+// The projected gradient of ½cost at excitations `excitation` (mapped to the optimised
+// variable first): the KKT residual of that point for `problem`.
 double StaticOptimizationKktResidual(const StaticOptimizationProblem& problem,
                                      const Eigen::VectorXd& excitation,
                                      const StaticOptimizationOptions& options = {});
+
+// The optimised variable of a result (a⁺ or u), for warm-starting the next window.
+const Eigen::VectorXd& StaticOptimizationVariable(const StaticOptimizationResult& result,
+                                                  const StaticOptimizationOptions& options);
 
 }  // namespace msk

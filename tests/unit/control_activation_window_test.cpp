@@ -94,5 +94,19 @@ TEST(ActivationWindow, SteadyStateAndClamping) {
   EXPECT_DOUBLE_EQ(ActivationAfterWindow(0.7, 0.2, 0.0, d).activation, 0.2);
 }
 
+TEST(ActivationWindow, InverseMapRoundTrips) {
+  const ActivationDynamics d = ThelenDefaults();
+  for (double a0 : {0.01, 0.2, 0.7}) {
+    for (double u : {0.02, 0.15, 0.2, 0.5, 1.0}) {
+      const double a1 = ActivationAfterWindow(u, a0, 0.01, d).activation;
+      EXPECT_NEAR(ExcitationForActivation(a1, a0, 0.01, d, 0.02, 1.0), u, 1e-10) << a0 << " " << u;
+    }
+    // Targets beyond reach return the bounds.
+    EXPECT_EQ(ExcitationForActivation(1.0, a0, 0.01, d, 0.02, 1.0), 1.0);
+    EXPECT_EQ(ExcitationForActivation(0.0, a0, 0.01, d, 0.02, 1.0), 0.02);
+  }
+  EXPECT_EQ(ExcitationForActivation(0.3, 0.3, 0.01, d, 0.02, 1.0), 0.3);
+}
+
 }  // namespace
 }  // namespace msk

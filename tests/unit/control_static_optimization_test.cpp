@@ -117,10 +117,12 @@ TEST(StaticOptimization, WindowedProblemFindsThePlantedStationaryPoint) {
   ASSERT_GT(u_star.minCoeff(), 0.02);
   StaticOptimizationProblem p = ProblemWithEliminatedForm(C, C * a_star + w, 0.010, &rng);
   p.activation = a0;
-  ASSERT_LT(StaticOptimizationKktResidual(p, u_star), 1e-12);
+  StaticOptimizationOptions literal;
+  literal.muscle_cost = MuscleCost::kExcitation;
+  ASSERT_LT(StaticOptimizationKktResidual(p, u_star, literal), 1e-12);
   Eigen::VectorXd start = u_star;
   for (int i = 0; i < kMuscles; ++i) start[i] += 0.01 * ((i % 3) - 1);
-  const StaticOptimizationResult r = SolveStaticOptimization(p, start);
+  const StaticOptimizationResult r = SolveStaticOptimization(p, start, literal);
   EXPECT_TRUE(r.converged) << r.termination;
   EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT((r.reserve_control - w).cwiseAbs().maxCoeff(), 1e-8);
@@ -129,7 +131,8 @@ TEST(StaticOptimization, WindowedProblemFindsThePlantedStationaryPoint) {
   // satisfying the equality; the problem is not convex (the activation map has a kink at
   // u = a(t)), so that point need not be u*, but it cannot be worse than a perturbed one.
   for (double s0 : {0.02, 1.0}) {
-    const StaticOptimizationResult f = SolveStaticOptimization(p, Eigen::VectorXd::Constant(kMuscles, s0));
+    const StaticOptimizationResult f =
+        SolveStaticOptimization(p, Eigen::VectorXd::Constant(kMuscles, s0), literal);
     EXPECT_TRUE(f.converged) << f.termination;
     EXPECT_LT(f.kkt_residual, 1e-8);
     EXPECT_LT(f.constraint_residual, 1e-9);
@@ -138,7 +141,42 @@ TEST(StaticOptimization, WindowedProblemFindsThePlantedStationaryPoint) {
   }
   Eigen::VectorXd worse = r.excitation;
   worse[0] += 0.05;
-  EXPECT_GT(StaticOptimizationKktResidual(p, worse), 1e-3);
+  EXPECT_GT(StaticOptimizationKktResidual(p, worse, literal), 1e-3);
+}
+
+TEST(StaticOptimization, ActivationCostIsAnExactQpInThePredictedActivations) {
+  // kActivation: ½‖a⁺‖² + ½‖d − C a⁺‖² over the box a⁺ ∈ [a(u_min), a(u_max)]. Plant the
+  // optimum as before: a* = Π(Cᵀw) in that box, d = C a* + w; then u* = inverse map of a*.
+  std::mt19937 rng(13);
+  const Eigen::MatrixXd C = Random(kDofs, kMuscles, &rng, -1.0, 1.0);
+  const Eigen::VectorXd a0 = Random(kMuscles, 1, &rng, 0.05, 0.5);
+  Eigen::VectorXd w = Random(kDofs, 1, &rng, -1.0, 1.0);
+  const ActivationDynamics dyn;
+  Eigen::VectorXd lo(kMuscles), hi(kMuscles);
+  for (int i = 0; i < kMuscles; ++i) {
+    lo[i] = ActivationAfterWindow(0.02, a0[i], 0.01, dyn).activation;
+    hi[i] = ActivationAfterWindow(1.0, a0[i], 0.01, dyn).activation;
+  }
+  w *= 0.6 / (C.transpose() * w).maxCoeff();
+  const Eigen::VectorXd a_star = (C.transpose() * w).cwiseMax(lo).cwiseMin(hi);
+  int active = 0;
+  for (int i = 0; i < kMuscles; ++i) active += a_star[i] == lo[i] || a_star[i] == hi[i];
+  ASSERT_GT(active, 0);
+  ASSERT_LT(active, kMuscles);
+  StaticOptimizationProblem p = ProblemWithEliminatedForm(C, C * a_star + w, 0.010, &rng);
+  p.activation = a0;
+  const StaticOptimizationResult r = SolveStaticOptimization(p, a0);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_LT((r.predicted_activation - a_star).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((r.reserve_control - w).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(r.kkt_residual, 1e-12);
+  EXPECT_LE(r.subproblems, kMuscles + 1);
+  // The excitations reproduce the activations through the window (and respect the box).
+  for (int i = 0; i < kMuscles; ++i) {
+    EXPECT_NEAR(ActivationAfterWindow(r.excitation[i], a0[i], 0.01, dyn).activation, a_star[i], 1e-13);
+    EXPECT_GE(r.excitation[i], 0.02);
+    EXPECT_LE(r.excitation[i], 1.0);
+  }
 }
 
 TEST(StaticOptimization, WeakMusclesSaturateAndReservesTakeTheRest) {

@@ -1,0 +1,216 @@
+#include "pipeline/control/cmc.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "pipeline/core/error.h"
+
+namespace msk {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void CheckTrajectory(const JointTrajectory& m, int nq) {
+  if (!(m.dt > 0) || !std::isfinite(m.dt)) throw InputError("", "dt", "expected a sample interval > 0 s");
+  const Eigen::Index n = m.q.rows();
+  if (n < 2) throw InputError("", "q_d", "expected at least 2 samples");
+  auto check = [&](const Eigen::MatrixXd& x, const char* field) {
+    if (x.rows() != n || x.cols() != nq)
+      throw InputError("", field, "expected [" + std::to_string(n) + " x " + std::to_string(nq) + "], got [" +
+                                      std::to_string(x.rows()) + " x " + std::to_string(x.cols()) + "]");
+    for (Eigen::Index k = 0; k < n; ++k)
+      for (int i = 0; i < nq; ++i)
+        if (!std::isfinite(x(k, i)))
+          throw InputError("", std::string(field) + "[" + std::to_string(k) + "][" + std::to_string(i) + "]",
+                           "expected a finite number, got " + Num(x(k, i)));
+  };
+  check(m.q, "q_d");
+  check(m.qdot, "qdot_d");
+  check(m.qddot, "qddot_d");
+}
+
+// q̈_d at time t (linear interpolation; held at the ends).
+Eigen::VectorXd DesiredAccelerationAt(const JointTrajectory& m, double t) {
+  const int n = m.num_samples();
+  const double s = t / m.dt;
+  if (s <= 0) return m.qddot.row(0).transpose();
+  if (s >= n - 1) return m.qddot.row(n - 1).transpose();
+  const int k = static_cast<int>(std::floor(s));
+  const double f = s - k;
+  return ((1 - f) * m.qddot.row(k) + f * m.qddot.row(k + 1)).transpose();
+}
+
+StaticOptimizationProblem MakeProblem(const PlantLinearization& lin, const Eigen::VectorXd& target,
+                                      const Eigen::VectorXd& activation, double horizon,
+                                      const std::vector<ActivationDynamics>& dynamics,
+                                      double reserve_optimal_torque) {
+  StaticOptimizationProblem p;
+  p.qddot_target = target;
+  p.qddot_passive = lin.qddot_passive;
+  p.qddot_per_force = lin.qddot_per_force;
+  p.qddot_per_reserve = lin.qddot_per_reserve;
+  p.force_offset = lin.force_offset;
+  p.force_slope = lin.force_slope;
+  p.activation = activation;
+  p.horizon = horizon;
+  p.activation_dynamics = dynamics;
+  p.reserve_optimal_torque = Eigen::VectorXd::Constant(target.size(), reserve_optimal_torque);
+  return p;
+}
+
+}  // namespace
+
+void CmcOptions::validate() const {
+  if (!(window > 0) || !std::isfinite(window)) throw InputError("", "window", "expected a look-ahead window > 0 s");
+  if (!(kp >= 0) || !std::isfinite(kp)) throw InputError("", "kp", "expected a gain >= 0");
+  if (!(kv >= 0) || !std::isfinite(kv)) throw InputError("", "kv", "expected a gain >= 0");
+  if (!(reserve_optimal_torque > 0) || !std::isfinite(reserve_optimal_torque))
+    throw InputError("", "reserve_optimal_torque", "expected an optimal torque > 0 N m");
+  if (!(max_reserve_torque > 0)) throw InputError("", "max_reserve_torque", "expected a torque > 0 N m");
+  if (initial_iterations < 1) throw InputError("", "initial_iterations", "expected an integer >= 1");
+  optimizer.validate();
+}
+
+CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOptions& options,
+                 const CmcProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  options.validate();
+  const int nq = plant.num_coordinates(), nm = plant.num_muscles();
+  CheckTrajectory(movement, nq);
+  const int n = movement.num_samples();
+  const double h = movement.dt;
+  const std::vector<ActivationDynamics> dynamics = plant.activation_dynamics();
+  MSK_DEMAND(static_cast<int>(dynamics.size()) == nm, "one activation model per muscle");
+  const std::vector<std::string> names = plant.coordinate_names();
+
+  // ---- initial state: steady-state static optimisation at q̈_d(0), fibers in equilibrium.
+  const Eigen::VectorXd q0 = movement.q.row(0).transpose(), qd0 = movement.qdot.row(0).transpose();
+  Eigen::VectorXd a = Eigen::VectorXd::Constant(nm, options.optimizer.excitation_min);
+  for (int it = 0; it < options.initial_iterations; ++it) {
+    plant.Reset(0.0, q0, qd0, a);
+    const PlantLinearization lin = plant.Linearize();
+    const StaticOptimizationResult so = SolveStaticOptimization(
+        MakeProblem(lin, movement.qddot.row(0).transpose(), a, std::numeric_limits<double>::infinity(),
+                    dynamics, options.reserve_optimal_torque),
+        a, options.optimizer);
+    a = so.excitation;  // steady state: a = u
+  }
+  plant.Reset(0.0, q0, qd0, a);
+
+  CmcResult r;
+  r.coordinate_names = names;
+  r.muscle_names = plant.muscle_names();
+  r.t.resize(n);
+  r.excitation.resize(nm, n);
+  r.activation.resize(nm, n);
+  r.muscle_force.resize(nm, n);
+  r.q.resize(n, nq);
+  r.qdot.resize(n, nq);
+  r.q_desired = movement.q;
+  r.tracking_error.resize(n, nq);
+  r.reserve_torque.resize(n, nq);
+  r.net_torque.resize(n, nq);
+  r.solver_iterations.resize(n);
+  r.solver_cost.resize(n);
+  r.kkt_residual.resize(n);
+  CmcSummary& s = r.summary;
+
+  Eigen::VectorXd warm = a;  // the optimised variable (a⁺ or u) of the previous window
+  for (int k = 0; k < n; ++k) {
+    const double t = k * h;
+    const Eigen::VectorXd q = plant.q(), qdot = plant.qdot(), act = plant.activation();
+    const Eigen::VectorXd force = plant.tendon_force();
+    if (!q.allFinite() || !qdot.allFinite() || !act.allFinite())
+      throw NumericalError("CMC: the plant state is not finite at sample " + std::to_string(k) +
+                           " (t = " + Num(t) + " s)");
+    const PlantLinearization lin = plant.Linearize();
+    const Eigen::VectorXd target =
+        DesiredAccelerationAt(movement, t + options.window) +
+        options.kv * (movement.qdot.row(k).transpose() - qdot) +
+        options.kp * (movement.q.row(k).transpose() - q);
+    const StaticOptimizationResult so = SolveStaticOptimization(
+        MakeProblem(lin, target, act, options.window, dynamics, options.reserve_optimal_torque),
+        warm, options.optimizer);
+    for (int i = 0; i < nq; ++i) {
+      if (std::abs(so.reserve_torque[i]) > options.max_reserve_torque)
+        throw NumericalError("CMC: infeasible window at sample " + std::to_string(k) + " (t = " + Num(t) +
+                             " s): the muscles cannot produce the desired acceleration of " + names[i] +
+                             " (" + Num(target[i]) + " rad/s^2); the reserve would need " +
+                             Num(so.reserve_torque[i]) + " N m, more than max_reserve_torque " +
+                             Num(options.max_reserve_torque) + " N m");
+    }
+    // Muscle generalised forces B_r⁻¹·B_m·F at this state.
+    const Eigen::VectorXd muscle_torque =
+        lin.qddot_per_reserve.partialPivLu().solve(lin.qddot_per_force * force);
+
+    r.t[k] = t;
+    r.excitation.col(k) = so.excitation;
+    r.activation.col(k) = act;
+    r.muscle_force.col(k) = force;
+    r.q.row(k) = q.transpose();
+    r.qdot.row(k) = qdot.transpose();
+    r.tracking_error.row(k) = movement.q.row(k) - q.transpose();
+    r.reserve_torque.row(k) = so.reserve_torque.transpose();
+    r.net_torque.row(k) = (muscle_torque + so.reserve_torque).transpose();
+    r.solver_iterations[k] = so.iterations;
+    r.solver_cost[k] = so.cost;
+    r.kkt_residual[k] = so.kkt_residual;
+    s.total_iterations += so.iterations;
+    s.max_window_iterations = std::max(s.max_window_iterations, so.iterations);
+    s.nonconverged_windows += so.converged ? 0 : 1;
+    s.worst_kkt_residual = std::max(s.worst_kkt_residual, so.kkt_residual);
+
+    if (k + 1 < n) plant.Advance(so.excitation, so.reserve_torque, h);
+    warm = StaticOptimizationVariable(so, options.optimizer);
+    if (progress) progress(k + 1, n);
+  }
+
+  s.status = "complete";
+  s.rms_error = (r.tracking_error.array().square().colwise().sum() / n).sqrt().transpose();
+  s.peak_error = r.tracking_error.cwiseAbs().colwise().maxCoeff().transpose();
+  s.peak_reserve = r.reserve_torque.cwiseAbs().colwise().maxCoeff().transpose();
+  s.peak_net_torque = r.net_torque.cwiseAbs().colwise().maxCoeff().transpose();
+  s.min_activation = r.activation.minCoeff();
+  s.max_activation = r.activation.maxCoeff();
+  s.min_excitation = r.excitation.minCoeff();
+  s.max_excitation = r.excitation.maxCoeff();
+  s.duration_s = (n - 1) * h;
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+std::vector<std::string> CheckCmcCriteria(const CmcResult& r, const CmcCriteria& c) {
+  std::vector<std::string> failures;
+  const CmcSummary& s = r.summary;
+  constexpr double kDeg = 57.29577951308232;
+  for (Eigen::Index i = 0; i < s.rms_error.size(); ++i) {
+    const std::string name = i < static_cast<Eigen::Index>(r.coordinate_names.size())
+                                 ? r.coordinate_names[i]
+                                 : std::to_string(i);
+    if (s.rms_error[i] > c.max_rms_error)
+      failures.push_back(name + ": tracking RMS " + Num(s.rms_error[i] * kDeg) + " deg > " +
+                         Num(c.max_rms_error * kDeg));
+    if (s.peak_error[i] > c.max_peak_error)
+      failures.push_back(name + ": tracking peak " + Num(s.peak_error[i] * kDeg) + " deg > " +
+                         Num(c.max_peak_error * kDeg));
+    if (s.peak_reserve[i] > c.max_reserve_ratio * s.peak_net_torque[i])
+      failures.push_back(name + ": peak reserve " + Num(s.peak_reserve[i]) + " N m > " +
+                         Num(c.max_reserve_ratio) + " x peak net torque " + Num(s.peak_net_torque[i]) + " N m");
+  }
+  if (s.min_activation < c.min_activation - 1e-12 || s.max_activation > c.max_activation + 1e-12)
+    failures.push_back("activations span [" + Num(s.min_activation) + ", " + Num(s.max_activation) +
+                       "], outside [" + Num(c.min_activation) + ", " + Num(c.max_activation) + "]");
+  return failures;
+}
+
+}  // namespace msk
