@@ -149,8 +149,11 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
   system.realizeTopology();
 
   State state = system.getDefaultState();
-  const double z_touch = FirstContactHeight(geometry, params, R_HP, opt.x, opt.y,
-                                            -geometry.hole_depth);
+  // Look for the first contact only down to where the peg counts as dropped
+  // in (a peg that passes the mouth untouched starts above it and falls).
+  const double z_touch =
+      FirstContactHeight(geometry, params, R_HP, opt.x, opt.y,
+                         -opt.drop_in_depth - r * std::hypot(R_HP(0, 2), R_HP(1, 2)));
   const Eigen::Vector3d a = R_HP.col(2);
   const double z0 = opt.start_height +
                     (std::isnan(z_touch) ? r * std::hypot(a.x(), a.y()) : z_touch);
@@ -161,6 +164,11 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
   integ.setAccuracy(opt.accuracy);
   integ.setOrderLimit(opt.bdf_order_limit);
   integ.setReturnEveryInternalStep(false);
+  // Report true integrator states, not interpolants: while creeping along the
+  // bowl CPodes takes steps of seconds, and the interpolated path between two
+  // states on the curved contact surface leaves it (wrong touching flag,
+  // penetration and rest decisions).
+  integ.setAllowInterpolation(false);
   TimeStepper stepper(system, integ);
   try {
     stepper.initialize(state);
