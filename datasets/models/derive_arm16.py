@@ -42,7 +42,7 @@ DOF_NAMES = ["shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"]
 Q_REF = [0.0, math.radians(90.0), 0.0, 0.0, 0.0]
 # Insertion posture: the peg is upright, its bottom face 30 mm below the
 # hole's top surface, centred. The hole frame is built from it.
-Q_INSERT = [math.radians(-20.0), math.radians(80.0), 0.0, 0.0, 0.0]
+Q_INSERT = [math.radians(-20.0), math.radians(25.0), 0.0, 0.0, 0.0]
 INSERT_DEPTH = 0.030
 # Peg: a 37.5 mm radius cylinder held in the palm. Grasp point (on the peg
 # axis) in the hand frame; the bottom face is PEG_BELOW below it.
@@ -80,6 +80,10 @@ TORUS_VIA = {"ECRL": ("ECRL", "ECRL-P4"), "ECRB": ("ECRB", "ECRB-P4"), "ECU": ("
              "FCR": ("FCR", "FCR-P3"), "FCU": ("FCU", "FCU-P4")}
 # Ellipsoid -> cylinder when longest/middle semi-axis >= this, else sphere.
 ELONGATION_FOR_CYLINDER = 1.3
+# Exceptions to that rule. Elbow_PT_ECRL's long axis runs through both
+# epicondyles, where PT, ECRL, FCR, FCU and PL originate: an infinite cylinder
+# along it would contain their origins, so it becomes a sphere.
+ELLIPSOID_AS = {"Elbow_PT_ECRL": "sphere", "TRIlonghh": "sphere"}
 MUSCLE_ORDER = ["SUBSC", "TMIN", "BIClong", "BRA", "TRIlong", "TRIlat", "TRImed", "SUP", "PT",
                 "PQ", "ECRL", "ECRB", "ECU", "FCR", "FCU", "PL"]
 
@@ -305,7 +309,9 @@ def ellipsoid_to_primitive(w):
     order = sorted(range(3), key=lambda k: dims[k])  # small, middle, long
     small, mid, long_ = order
     R_e = body_xyz(w["xyz_body_rotation"])
-    if dims[long_] >= ELONGATION_FOR_CYLINDER * dims[mid]:
+    as_cylinder = dims[long_] >= ELONGATION_FOR_CYLINDER * dims[mid]
+    as_cylinder = {"sphere": False, "cylinder": True}.get(ELLIPSOID_AS.get(w["name"]), as_cylinder)
+    if as_cylinder:
         # Cylinder frame: z along the long axis, x along the smallest.
         ez = col(R_e, long_)
         ex = col(R_e, small)
