@@ -30,9 +30,9 @@ std::string Num(double v) {
 // Residual scale of each active row: component c (0–5) or joint (6 + i).
 struct ActiveRows {
   std::vector<int> pose_components;
-  std::vector<double> pose_factor;   // w_c / s_c
+  std::vector<double> pose_factor;   // m_c·W_c
   std::vector<int> joints;
-  std::vector<double> joint_factor;  // v_i / joint_scale
+  std::vector<double> joint_factor;  // v_i·joint_weight
   int size() const { return static_cast<int>(pose_components.size() + joints.size()); }
 };
 
@@ -42,13 +42,13 @@ ActiveRows MakeActiveRows(const PoseVector& pose_weight, const Eigen::VectorXd& 
   for (int c = 0; c < 6; ++c) {
     if (pose_weight[c] > 0) {
       rows.pose_components.push_back(c);
-      rows.pose_factor.push_back(pose_weight[c] / (IsAngle(c) ? o.angle_scale : o.position_scale));
+      rows.pose_factor.push_back(pose_weight[c] * (IsAngle(c) ? o.orientation_weight : o.position_weight));
     }
   }
   for (Eigen::Index i = 0; i < joint_weight.size(); ++i) {
     if (joint_weight[i] > 0) {
       rows.joints.push_back(static_cast<int>(i));
-      rows.joint_factor.push_back(joint_weight[i] / o.joint_scale);
+      rows.joint_factor.push_back(joint_weight[i] * o.joint_weight);
     }
   }
   return rows;
@@ -230,15 +230,17 @@ bool MeasureResiduals(const IkTargets& t, const ActiveRows& rows, const PoseTraj
 }
 
 [[noreturn]] void ThrowUnreachable(const IkTargets& t, const IkSummary& s, const IkOptions& o) {
+  // Unreachable targets are a numerical failure of the movement (exit 3), as the experiment
+  // schema documents for max_position_residual_mm.
   const int k = s.worst_sample;
   std::ostringstream what;
-  what << "pose not reachable within the joint ranges: worst residuals position "
+  what << "pose not reached within the joint ranges (or the smoothness weight is too strong): worst residuals position "
        << Num(s.worst_position_residual) << " m (max " << Num(o.max_position_residual)
        << "), orientation " << Num(s.worst_orientation_residual) << " rad (max "
        << Num(o.max_orientation_residual) << "), held joints " << Num(s.worst_joint_residual)
        << " rad (max " << Num(o.max_joint_residual) << "); target [x y z θx θy θz] = ["
        << t.pose.row(k) << "]";
-  throw InputError("", "sample " + std::to_string(k) + " (t = " + Num(k * t.dt) + " s)", what.str());
+  throw NumericalError("sample " + std::to_string(k) + " (t = " + Num(k * t.dt) + " s): " + what.str());
 }
 
 }  // namespace
@@ -247,10 +249,11 @@ void IkOptions::validate() const {
   auto positive = [](double v, const char* field) {
     if (!(v > 0) || !std::isfinite(v)) throw InputError("", field, "expected a number > 0, got " + Num(v));
   };
-  positive(position_scale, "position_scale");
-  positive(angle_scale, "angle_scale");
-  positive(joint_scale, "joint_scale");
-  positive(acceleration_scale, "acceleration_scale");
+  positive(position_weight, "position_weight");
+  positive(orientation_weight, "orientation_weight");
+  positive(joint_weight, "joint_weight");
+  if (!(smoothness_weight >= 0) || !std::isfinite(smoothness_weight))
+    throw InputError("", "smoothness_weight", "expected a number >= 0, got " + Num(smoothness_weight));
   positive(function_tolerance, "function_tolerance");
   positive(gradient_tolerance, "gradient_tolerance");
   positive(parameter_tolerance, "parameter_tolerance");
@@ -303,8 +306,8 @@ IkResult SolveTrajectoryIk(const PoseKinematics& kinematics, const IkTargets& ta
         new SampleCost(kinematics, rows, targets.pose.row(k).transpose(), joint_target(k)),
         nullptr, block);
   }
-  if (options.smoothness) {
-    const double factor = 1.0 / (targets.dt * targets.dt * options.acceleration_scale);
+  if (options.smoothness_weight > 0) {
+    const double factor = options.smoothness_weight;
     for (int k = 1; k + 1 < n; ++k)
       problem.AddResidualBlock(new SecondDifferenceCost(nq, factor), nullptr,
                                data.data() + static_cast<size_t>(k - 1) * nq,

@@ -3,13 +3,14 @@
 //
 // Unknowns: one parameter block qₖ ∈ R^{n_q} per sample k = 0…n−1 (rad), inside the joint
 // ranges when `enforce_joint_limits` (Ceres bounds). Cost ½Σ of squared residuals:
-//   pose     r_pₖ,c = w_c·(p_c(qₖ) − p*ₖ,c)/s_c     for every pose component c with w_c > 0,
-//                     s_c = position_scale [m] (x, y, z) or angle_scale [rad] (θx, θy, θz);
+//   pose     r_pₖ,c = m_c·W_c·(p_c(qₖ) − p*ₖ,c)      for every pose component c with m_c > 0,
+//                     W_c = position_weight [1/m] (x, y, z) or orientation_weight [1/rad]
+//                     (θx, θy, θz), m_c the movement's per-component mask/multiplier;
 //                     angle differences are wrapped to (−π, π];
-//   joint    r_jₖ,i = v_i·(qₖ,i − q*ₖ,i)/joint_scale  for every coordinate i with v_i > 0
+//   joint    r_jₖ,i = v_i·joint_weight·(qₖ,i − q*ₖ,i)  for every coordinate i with v_i > 0
 //                     ("hold this joint still", the basic movements' elbow and shoulder);
-//   smooth   r_sₖ   = (qₖ₋₁ − 2qₖ + qₖ₊₁)/(h²·acceleration_scale), k = 1…n−2
-//                     (second differences = joint accelerations; weak by default, see below).
+//   smooth   r_sₖ   = smoothness_weight·(qₖ₋₁ − 2qₖ + qₖ₊₁), k = 1…n−2   [weight 1/rad]
+//                     (second differences between neighbours = h²·q̈).
 // Pose and joint residuals use the analytic Jacobian of PoseKinematics; the smoothness
 // residual is linear. Solver: Levenberg–Marquardt, SPARSE_NORMAL_CHOLESKY on SuiteSparse
 // (the normal matrix is block-pentadiagonal). Before it, each sample is solved alone
@@ -18,19 +19,19 @@
 //
 // Why the smoothness residual does not bias the answer (much): when the targets pin every
 // DoF the exact solution q(t) is smooth and its second differences are h²q̈. The residual's
-// gradient there is ~ q⁗/scale² inside the movement and ~ q̈/(h²·scale²) at the two end
-// samples (which sit in one second difference only), so the bias falls as 1/scale². With the
-// default scale 1e5 rad/s² the round trip on the reference chain (h = 5 ms) is off by
-// 4e-10 rad, 3e-11 m (1e4: 4e-8 rad; 1e3: 1.4e-6 rad, worst at the end samples), while the
-// residual still damps sample-to-sample oscillations (eigenvalue 16/(h⁴·scale²), 1.6e3 at
-// h = 1 ms) and picks the smoothest solution where the targets leave DoFs free.
+// gradient there is ~ w²h⁴q⁗ inside the movement and ~ w²h²q̈ at the two end samples (which
+// sit in one second difference only), against a pose Hessian ~ W²|J|², so the bias is
+// ~ (w/W)²·h²q̈/|J|². Measured on the reference chain (2 s, W = 1000/m and 1/rad): largest
+// joint error 1.6e-11 rad at h = 5 ms and 6e-11 rad at h = 10 ms with the default w = 1e-3
+// (w = 0.1: 6e-7 rad; w = 1: 2e-5 rad, which fails the 1e-6 rad default tolerance). The
+// residual still picks the smoothest solution where the targets leave DoFs free.
 //
 // q̇_d, q̈_d: second-order finite differences of the solved samples
 // (trajectory_derivatives.h).
 //
-// Errors: bad targets (NaN, wrong sizes) → InputError; a pose that cannot be reached
-// (solver converged but a residual exceeds max_*_residual) → InputError naming the sample
-// index, its time and the residual; the solver failing or not converging → NumericalError.
+// Errors: bad targets (NaN, wrong sizes) → InputError; a pose that cannot be reached (a
+// residual exceeds max_*_residual after the solve) or the solver failing → NumericalError
+// (exit 3, schemas/experiment.schema.json) naming the sample index, its time and the residual.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,7 +47,7 @@ using PoseTrajectory = Eigen::Matrix<double, Eigen::Dynamic, 6>;  // [n × 6], r
 struct IkTargets {
   double dt = 0;                                  // sample interval h [s], > 0
   PoseTrajectory pose;                            // p*ₖ [n × 6] (m, rad)
-  PoseVector pose_weight = PoseVector::Ones();    // w_c ≥ 0 (dimensionless); 0 = free
+  PoseVector pose_weight = PoseVector::Ones();    // m_c ≥ 0 (dimensionless); 0 = free
   Eigen::MatrixXd joint_target;                   // q*ₖ [n × n_q] rad; may be empty if v = 0
   Eigen::VectorXd joint_weight;                   // v_i ≥ 0 [n_q]; empty = all zero
 
@@ -54,11 +55,10 @@ struct IkTargets {
 };
 
 struct IkOptions {
-  double position_scale = 1e-3;                   // s_c of x, y, z [m]
-  double angle_scale = 0.017453292519943295;      // s_c of θx, θy, θz [rad] (1°)
-  double joint_scale = 0.017453292519943295;      // joint-hold scale [rad] (1°)
-  double acceleration_scale = 1e5;                // smoothness scale [rad/s²]
-  bool smoothness = true;                         // add the second-difference residuals
+  double position_weight = 1000.0;                // W of x, y, z [1/m]
+  double orientation_weight = 1.0;                // W of θx, θy, θz [1/rad]
+  double joint_weight = 1.0;                      // joint-hold weight [1/rad]
+  double smoothness_weight = 1e-3;                // w of the second differences [1/rad]; 0 = off
   bool enforce_joint_limits = true;               // Ceres bounds from PoseKinematics ranges
   bool sequential_initialization = true;          // per-sample warm-started solves first
   int max_iterations = 200;                       // whole-trajectory LM iterations

@@ -108,10 +108,10 @@ TEST(InverseKinematics, UnreachablePoseNamesTheSample) {
   t.pose(7, kPoseZ) += 2.0;  // 2 m above the arm's reach
   try {
     SolveTrajectoryIk(chain, t, Eigen::VectorXd::Zero(5));
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("sample 7"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("not reachable"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not reached"), std::string::npos) << e.what();
   }
 }
 
@@ -131,7 +131,7 @@ TEST(InverseKinematics, JointLimitsAreRespected) {
   EXPECT_NEAR(q[1], 0.4, 1e-7);
   const PoseVector outside = planar.Pose((Eigen::VectorXd(2) << 0.0, 0.9).finished());
   // The mirror solution (b = −0.9) is outside the range too, so nothing fits.
-  EXPECT_THROW(SolvePoseIk(planar, outside, w, Eigen::VectorXd::Zero(2)), InputError);
+  EXPECT_THROW(SolvePoseIk(planar, outside, w, Eigen::VectorXd::Zero(2)), NumericalError);
 }
 
 TEST(InverseKinematics, NanTargetIsInputError) {
@@ -153,12 +153,12 @@ TEST(InverseKinematics, NanTargetIsInputError) {
 
 TEST(InverseKinematics, OptionsValidateNamesField) {
   IkOptions o;
-  o.position_scale = -1;
+  o.position_weight = -1;
   try {
     o.validate();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "position_scale");
+    EXPECT_EQ(e.field(), "position_weight");
   }
 }
 
