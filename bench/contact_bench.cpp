@@ -54,6 +54,26 @@ void Settle(benchmark::State& st, double x, double y) {
 }
 void BM_SettleFromCentre(benchmark::State& st) { Settle(st, 0, 0); }
 void BM_SettleFromPaperStart(benchmark::State& st) { Settle(st, -22.9e-3, 35.8e-3); }
+// Real-time factor of a peg held in contact: 2 s simulated from the centre
+// start (impact, settle, then resting in the three-point state), reported
+// every 10 ms (the integrator steps to each report time).
+void BM_HoldInContact2s(benchmark::State& st) {
+  msk::PegHoleGeometry g;
+  msk::ContactParameters p;
+  msk::ContactCheckOptions o;
+  o.theta_x = 17.3 * kDeg;
+  o.max_time = 2.0;
+  o.check_interval = 0.01;
+  o.rest_duration = 10;  // never stop early
+  msk::ContactCheckResult r;
+  for (auto _ : st) r = msk::RunContactCheck(g, p, o);
+  st.counters["sim_time_s"] = r.sim_time;
+  st.counters["wall_time_s"] = r.wall_time;
+  st.counters["real_time_factor"] = r.sim_time / r.wall_time;
+  st.counters["steps"] = static_cast<double>(r.steps);
+  st.counters["error_um"] = r.error * 1e6;
+}
+BENCHMARK(BM_HoldInContact2s)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_SettleFromCentre)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_SettleFromPaperStart)->Unit(benchmark::kMillisecond)->Iterations(1);
 
