@@ -46,13 +46,15 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 
-# Version string stamped into artefacts (created_by) and --version.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE MSK_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MSK_GIT_DESCRIBE)
-  set(MSK_GIT_DESCRIBE "unknown")
-endif()
+# `git describe` goes into one generated header, refreshed at every build but
+# rewritten only when it changes (see cmake/git_describe.cmake); only
+# pipeline/core/version.cpp includes it.
+set(MSK_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(msk_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${MSK_GENERATED_DIR}/msk_git_describe.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_describe.cmake
+  BYPRODUCTS ${MSK_GENERATED_DIR}/msk_git_describe.h
+  COMMENT "" VERBATIM)
 
 # ---------------------------------------------------------------- libmsk
 # One static library per room (DESIGN.md §2), linked along the allowed
@@ -87,8 +89,7 @@ foreach(room ${MSK_ROOMS})
   endif()
   target_include_directories(msk_${room} ${vis} ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
   target_compile_definitions(msk_${room} ${vis}
-    MSK_VERSION="${PROJECT_VERSION}" MSK_GIT_DESCRIBE="${MSK_GIT_DESCRIBE}"
-    MSK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
+    MSK_VERSION="${PROJECT_VERSION}" MSK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
   target_link_libraries(msk_${room} ${vis}
     Eigen3::Eigen Ceres::ceres SimTKsimbody SimTKmath SimTKcommon
     TBB::tbb nlohmann_json::nlohmann_json valijson OpenSSL::Crypto
@@ -98,6 +99,8 @@ foreach(room ${MSK_ROOMS})
   endforeach()
   target_link_libraries(msk INTERFACE msk_${room})
 endforeach()
+add_dependencies(msk_core msk_git_describe)
+target_include_directories(msk_core PRIVATE ${MSK_GENERATED_DIR})
 
 # Shared command-line plumbing of the stages (CLI11 lives only here and in stages/).
 file(GLOB MSK_STAGE_COMMON CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stages/common/*.cpp)
@@ -152,7 +155,8 @@ foreach(label unit integration regression)
       target_link_libraries(${tgt} PRIVATE msk msk_stage_common GTest::gtest GTest::gtest_main)
     endif()
     target_compile_definitions(${tgt} PRIVATE MSK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-    if(MSK_STAGE_TARGETS)
+    # Integration and regression tests run the stage executables.
+    if(MSK_STAGE_TARGETS AND NOT label STREQUAL "unit")
       add_dependencies(${tgt} ${MSK_STAGE_TARGETS})
     endif()
     gtest_discover_tests(${tgt} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60

@@ -1,7 +1,16 @@
 # msk — the pipeline. `make demo` runs every stage on the shipped model;
-# `make test` builds and runs every test. Both install missing Debian packages first.
+# `make test` builds and runs every test. Both install missing Debian packages
+# first (debian-packages.txt is the one list).
+#
+# One target per artefact, so make re-runs only what is stale:
+#   make movements | cmc | synergies | trials | report
+# Staleness follows the experiment *sections* a stage reads (out/.config/*.json
+# stamps, rewritten only when their content changes), so editing /synergies
+# in the experiment re-runs synergies onwards but not CMC.
+#   EXPERIMENT=datasets/experiments/ci.json OUT=out-ci make demo
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
+.SUFFIXES:
 
 BUILD      ?= build
 OUT        ?= out
@@ -11,12 +20,16 @@ THREADS    ?= $(shell nproc)
 BIN        := $(BUILD)/bin
 SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PACKAGES   := $(shell grep -v '^\s*\#' debian-packages.txt | grep -v '^\s*$$')
+PY         := /usr/bin/python3
+STAGE_ARGS := --model $(MODEL) --experiment $(EXPERIMENT) --threads $(THREADS)
 
-.PHONY: all deps build test test-unit test-integration test-regression demo bench clean
+have = $(wildcard stages/msk-$(1)/main.cpp)
+
+.PHONY: all deps build test test-unit test-integration test-regression demo bench clean FORCE \
+        movements cmc synergies trials report docs
 
 all: build
 
-# Installs only what is missing (dpkg-query), so a provisioned machine does nothing.
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
@@ -25,23 +38,81 @@ deps:
 	  || { $(SUDO) apt-get update && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; }; \
 	fi
 
-$(BUILD)/build.ninja: CMakeLists.txt
+$(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja
 
 build: deps $(BUILD)/build.ninja
 	cmake --build $(BUILD)
 
+# Tests are labelled unit / integration / regression (ctest -L).
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j 2 --timeout 900
 
 test-unit test-integration test-regression: build
 	cd $(BUILD) && ctest --output-on-failure -j 2 -L $(@:test-%=%)
 
-bench: build
-	@echo "benchmarks: see bench/README.md"
+# ---------------------------------------------------------------- artefacts
+# Executables are rebuilt on demand; ninja leaves them untouched (mtime
+# unchanged) when nothing changed, so artefacts are not needlessly redone.
+$(BIN)/msk-%: FORCE | $(BUILD)/build.ninja
+	@cmake --build $(BUILD) --target msk-$* > /dev/null
+
+# Section stamps: the canonical JSON of the experiment sections a stage reads.
+$(OUT)/.config/%.json: $(EXPERIMENT) $(BIN)/msk-inspect FORCE
+	@mkdir -p $(@D)
+	@$(BIN)/msk-inspect --stage-config msk-$* $(EXPERIMENT) > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+
+$(OUT)/movements.h5: $(BIN)/msk-movements $(MODEL) $(OUT)/.config/movements.json
+	$(BIN)/msk-movements $(STAGE_ARGS) --out $@
+
+$(OUT)/activations.h5: $(BIN)/msk-cmc $(MODEL) $(OUT)/.config/cmc.json $(OUT)/movements.h5
+	$(BIN)/msk-cmc $(STAGE_ARGS) --in $(OUT)/movements.h5 --out $@
+
+$(OUT)/synergies.h5: $(BIN)/msk-synergies $(OUT)/.config/synergies.json $(OUT)/activations.h5
+	$(BIN)/msk-synergies $(STAGE_ARGS) --in $(OUT)/activations.h5 --out $@
+
+CONDITIONS := $(shell $(PY) -c 'import json,sys; print(" ".join(json.load(open(sys.argv[1]))["conditions"]))' $(EXPERIMENT) 2>/dev/null)
+TRIALS     := $(CONDITIONS:%=$(OUT)/trials/%.h5)
+
+$(OUT)/trials/%.h5: $(BIN)/msk-trials $(MODEL) $(OUT)/.config/trials.json $(OUT)/synergies.h5 $(OUT)/activations.h5
+	$(BIN)/msk-trials $(STAGE_ARGS) --condition $* --in $(OUT)/synergies.h5 $(OUT)/activations.h5 --out $@
+
+$(OUT)/report/index.html: $(BIN)/msk-report $(OUT)/.config/report.json $(TRIALS) $(OUT)/synergies.h5 $(OUT)/activations.h5
+	$(BIN)/msk-report $(STAGE_ARGS) --in $(TRIALS) $(OUT)/synergies.h5 $(OUT)/activations.h5 --out $(OUT)/report
+
+movements: build $(OUT)/movements.h5
+cmc: build $(OUT)/activations.h5
+synergies: build $(OUT)/synergies.h5
+trials: build $(TRIALS)
+report: build $(OUT)/report/index.html
+
+# The demo runs every stage that exists so far, in pipeline order.
+DEMO_GOALS := $(if $(call have,movements),$(OUT)/movements.h5) \
+              $(if $(call have,cmc),$(OUT)/activations.h5) \
+              $(if $(call have,synergies),$(OUT)/synergies.h5) \
+              $(if $(call have,trials),$(TRIALS)) \
+              $(if $(call have,report),$(OUT)/report/index.html)
 
 demo: build
-	@echo "demo: no stage exists yet"
+	@$(MAKE) --no-print-directory $(DEMO_GOALS) $(if $(strip $(DEMO_GOALS)),,_no_stages)
+	@echo
+	@echo "msk demo ($(EXPERIMENT)) produced:"
+	@for f in $(DEMO_GOALS); do [ -e $$f ] && printf '  %s\n' $$f; done
+	@if [ -e $(OUT)/report/index.html ]; then echo "report: $(OUT)/report/index.html"; \
+	 else echo "(no report yet: stages not built so far are: $(foreach s,movements cmc synergies trials report,$(if $(call have,$(s)),,msk-$(s))))"; fi
+
+_no_stages:
+	@echo "no pipeline stage exists yet"
+
+# Benchmarks (Google Benchmark binaries in $(BUILD)/bench, plus scripts).
+bench: build
+	@for b in $(BUILD)/bench/*_bench; do [ -x $$b ] && { echo "== $$b"; $$b --benchmark_min_time=0.5 || exit 1; }; done; true
+	@for s in bench/*.sh; do [ -x $$s ] && { echo "== $$s"; BUILD=$(BUILD) $$s || exit 1; }; done; true
+
+# docs/artefacts.md is generated from the artefact schemas.
+docs: $(BIN)/msk-inspect
+	$(BIN)/msk-inspect --schema-docs > docs/artefacts.md
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -4,6 +4,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/json_config.h"
+#include "pipeline/core/provenance.h"
 
 namespace msk {
 namespace {
@@ -122,6 +123,36 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
     e.conditions.push_back(c);
   }
   return e;
+}
+
+const std::vector<std::string>& ExperimentSectionsOf(const std::string& stage) {
+  static const std::map<std::string, std::vector<std::string>> table = {
+      {"msk-movements", {"/controller", "/initial_state", "/task", "/movements"}},
+      {"msk-cmc", {"/controller", "/cmc"}},
+      {"msk-synergies", {"/synergies"}},
+      {"msk-trials", {"/controller", "/initial_state", "/task", "/excitation_limits", "/feedback", "/gains",
+                      "/insert", "/ilc", "/dysfunction_sets", "/conditions", "/seed"}},
+      {"msk-report", {"/name", "/description", "/conditions", "/task", "/ilc"}},
+  };
+  auto it = table.find(stage);
+  if (it == table.end()) {
+    std::string known;
+    for (const auto& [name, sections] : table) known += (known.empty() ? "" : ", ") + name;
+    throw InputError("", "stage", "unknown stage \"" + stage + "\"; expected one of " + known);
+  }
+  return it->second;
+}
+
+std::vector<InputFile> DescribeExperimentInputs(const std::string& stage, const std::string& path) {
+  std::vector<InputFile> out;
+  for (const auto& section : ExperimentSectionsOf(stage)) out.push_back(DescribeInput("experiment", path, section));
+  return out;
+}
+
+nlohmann::json StageConfig(const Experiment& e, const std::string& stage) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& section : ExperimentSectionsOf(stage)) out[section] = e.section(section);
+  return out;
 }
 
 Experiment LoadExperiment(const std::string& path) { return ExperimentFromJson(ReadJsonFile(path), path); }

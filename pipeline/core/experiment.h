@@ -93,6 +93,18 @@ struct Experiment {
   const Condition& condition(const std::string& name) const;  // InputError if absent
 };
 
+// The experiment sections each stage reads. A stage records the digest of
+// each (provenance), and the Makefile's staleness stamps come from the same
+// table (msk-inspect --stage-config), so editing /synergies re-runs the
+// synergies and what follows but not CMC.
+const std::vector<std::string>& ExperimentSectionsOf(const std::string& stage);
+
+// One InputFile per section of `stage` (role "experiment").
+std::vector<struct InputFile> DescribeExperimentInputs(const std::string& stage, const std::string& path);
+
+// The JSON object {section pointer: value} of a stage's sections.
+nlohmann::json StageConfig(const Experiment& e, const std::string& stage);
+
 // Reads, validates against the schema, converts to SI and checks
 // cross-field rules. Any violation → InputError(file, pointer, expected).
 Experiment LoadExperiment(const std::string& path);

@@ -191,7 +191,7 @@ std::string FormatReport(const InspectReport& r) {
         os << "  " << std::left << std::setw(40) << it.key() << " " << std::setw(7) << d["dtype"].get<std::string>()
            << " " << std::setw(12) << d["dims"].dump();
         if (d.contains("units")) os << " [" << d["units"].get<std::string>() << "]";
-        if (d.contains("min")) os << "  min " << d["min"].dump() << "  max " << d["max"].dump();
+        if (d.contains("min")) os << "  min " << std::setprecision(6) << d["min"].get<double>() << "  max " << d["max"].get<double>();
         if (d.contains("nonfinite")) os << "  NONFINITE " << d["nonfinite"].dump();
         if (d.contains("values")) os << "  " << d["values"].dump();
         os << "\n";
