@@ -18,18 +18,11 @@
 namespace msk {
 namespace {
 
-// The MoBL-ARMS reference subset (outside the repository); MSK_MUSCLE_REFERENCE_JSON
-// overrides it, and the shipped model datasets/models/arm16.json (the same 16
-// muscles' F0, l_opt, l_s, α0, derived from that file) stands in where it is absent.
+// The MoBL-ARMS reference subset, shipped in datasets/reference/ (copied from
+// the project's shared reference data); MSK_MUSCLE_REFERENCE_JSON overrides it.
 std::string ReferencePath() {
   if (const char* env = std::getenv("MSK_MUSCLE_REFERENCE_JSON")) return env;
-  const std::string reference = "/work/shared/reference/mobl_arms_16muscle_subset.json";
-  if (std::ifstream(reference).good()) return reference;
-#ifdef MSK_SOURCE_DIR
-  return std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-#else
-  return reference;
-#endif
+  return std::string(MSK_SOURCE_DIR) + "/datasets/reference/mobl_arms_16muscle_subset.json";
 }
 
 // Per-muscle values from the file; the file's Schutte1993 muscles have
