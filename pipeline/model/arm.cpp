@@ -233,6 +233,9 @@ Arm::Arm(ModelSpec spec, const ArmOptions& options) : spec_(std::move(spec)), op
   if (options_.joint_limits || options_.joint_damping)
     limits_ = SimTK::Force::Custom(*forces_, new LimitElement(spec_.coordinates, options_.joint_limits,
                                                               options_.joint_damping)).getForceIndex();
+  if (options_.contact)
+    contact_ = AddPegHoleContact(*forces_, matter.getMobilizedBody(mobod_[3]), X_BP_, X_GH_, geometry(),
+                                 contact_parameters());
   system_->realizeTopology();
   const SimTK::State& s = system_->getDefaultState();
   MSK_DEMAND(s.getNQ() == kNumArmDofs && s.getNU() == kNumArmDofs, "arm must have 5 q and 5 u");
@@ -626,6 +629,10 @@ Eigen::Matrix<double, 6, 1> Arm::PegVelocityInHole(const SimTK::State& s) const 
   return out;
 }
 
-Arm::ContactSummary Arm::Contact(const SimTK::State&) const { return {}; }
+ContactReport Arm::Contact(const SimTK::State& s) const {
+  MSK_DEMAND(contact_ != nullptr, "Arm::Contact: the arm was built without contact");
+  system_->realize(s, SimTK::Stage::Velocity);
+  return contact_->Evaluate(s);
+}
 
 }  // namespace msk

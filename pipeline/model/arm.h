@@ -26,6 +26,7 @@
 
 #include "pipeline/model/model_spec.h"
 #include "pipeline/model/muscle_path.h"
+#include "pipeline/model/peg_hole_contact.h"
 #include "pipeline/model/peg_hole_geometry.h"
 #include "pipeline/model/thelen_muscle.h"
 
@@ -137,16 +138,11 @@ class Arm {
 
   // ------------------------------------------------------------ contact
   bool has_contact() const { return contact_ != nullptr; }
-  // Net contact force [N] and moment about the peg frame origin [N m] on the
-  // peg, in the hole frame; touching flag; largest penetration [m].
-  struct ContactSummary {
-    bool touching = false;
-    Eigen::Vector3d force = Eigen::Vector3d::Zero();
-    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-    double max_penetration = 0;
-    int num_contacts = 0;
-  };
-  ContactSummary Contact(const SimTK::State& s) const;
+  // Contact forces on the peg (hole frame, about the bottom-face centre),
+  // touching flag, penetration, peg pose (peg_hole_contact.h). Requires
+  // has_contact(); state realised to Velocity (done here).
+  ContactReport Contact(const SimTK::State& s) const;
+  const PegHoleContact* contact_element() const { return contact_; }
 
   // ------------------------------------------------------------ internals shared with force elements
   FramePoses Poses(const SimTK::State& s) const;  // needs Position stage
@@ -184,7 +180,7 @@ class Arm {
   SimTK::ForceIndex gravity_, muscles_, reserves_, limits_, contact_index_;
   const MuscleElement* muscle_element_ = nullptr;
   const ReserveElement* reserve_element_ = nullptr;
-  const void* contact_ = nullptr;  // PegHoleContact implementation when enabled
+  const PegHoleContact* contact_ = nullptr;  // owned by its Force::Custom (the System)
 };
 
 }  // namespace msk
