@@ -34,6 +34,7 @@ ArmIntegrator::ArmIntegrator(const Arm& arm, const SimTK::State& initial, const 
   integ_->setAccuracy(options_.accuracy);
   if (options_.max_step > 0) integ_->setMaximumStepSize(options_.max_step);
   integ_->setReturnEveryInternalStep(false);
+  integ_->setInternalStepLimit(1000000);  // contact transients need many steps per tick
   try {
     integ_->initialize(initial);
   } catch (const std::exception& e) {

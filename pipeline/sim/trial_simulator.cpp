@@ -1,0 +1,128 @@
+#include "pipeline/sim/trial_simulator.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "pipeline/core/error.h"
+
+namespace msk {
+namespace {
+
+void AppendRow(Eigen::MatrixXd& m, const Eigen::VectorXd& row) {
+  const Eigen::Index n = m.rows();
+  if (m.cols() != row.size()) m.resize(n, row.size());
+  m.conservativeResize(n + 1, row.size());
+  m.row(n) = row.transpose();
+}
+
+ControlInput Observe(const Arm& arm, const SimTK::State& s) {
+  ControlInput in;
+  in.t = s.getTime();
+  in.q = arm.q(s);
+  in.qdot = arm.qdot(s);
+  in.pose = arm.PegPoseInHole(s);
+  in.peg_velocity = arm.PegVelocityInHole(s);
+  if (arm.has_contact()) {
+    const ContactReport c = arm.Contact(s);
+    in.touching = c.touching;
+    in.contact_force = c.force;
+    in.max_penetration = c.max_penetration;
+  }
+  in.activations = arm.activations(s);
+  in.tendon_forces = arm.TendonForces(s);
+  return in;
+}
+
+}  // namespace
+
+void TrialOptions::validate() const {
+  if (!(duration > 0)) throw InputError("", "trial/duration", "expected duration > 0 s");
+  if (!(control_period > 0 && control_period <= duration))
+    throw InputError("", "trial/control_period", "expected 0 < control_period <= duration");
+  integrator.validate();
+}
+
+const char* ToString(TrialSummary::Status s) {
+  switch (s) {
+    case TrialSummary::Status::kCompleted: return "completed";
+    case TrialSummary::Status::kStoppedByController: return "stopped-by-controller";
+    case TrialSummary::Status::kIntegratorFailed: return "integrator-failed";
+  }
+  return "?";
+}
+
+TrialSummary RunTrial(const Arm& arm, const SimTK::State& initial, const TrialOptions& options,
+                      const Controller& controller, TrialRecord* record) {
+  options.validate();
+  const auto wall0 = std::chrono::steady_clock::now();
+  TrialSummary summary;
+  ArmIntegrator integ(arm, initial, options.integrator);
+  const double t0 = initial.getTime();
+  const int ticks = static_cast<int>(std::floor(options.duration / options.control_period + 1e-9));
+  const int n = arm.num_muscles();
+  const auto record_row = [&](const SimTK::State& s, const ControlInput& in, const Eigen::VectorXd& u,
+                              const Vector5d& tau) {
+    if (!record || !options.record) return;
+    record->t.push_back(in.t);
+    AppendRow(record->q, in.q);
+    AppendRow(record->qdot, in.qdot);
+    AppendRow(record->pose, PegPoseVector(in.pose));
+    AppendRow(record->contact_force, in.contact_force);
+    AppendRow(record->contact_moment,
+              arm.has_contact() ? Eigen::VectorXd(arm.Contact(s).moment) : Eigen::VectorXd(Eigen::Vector3d::Zero()));
+    record->touching.push_back(in.touching);
+    record->max_penetration.push_back(in.max_penetration);
+    AppendRow(record->excitations, u);
+    AppendRow(record->activations, in.activations);
+    AppendRow(record->fiber_lengths, arm.fiber_lengths(s));
+    AppendRow(record->tendon_forces, in.tendon_forces);
+    AppendRow(record->reserve_torques, tau);
+  };
+  for (int k = 0; k <= ticks; ++k) {
+    if (k > 0) {
+      try {
+        integ.StepTo(t0 + k * options.control_period);
+      } catch (const NumericalError& e) {
+        summary.status = TrialSummary::Status::kIntegratorFailed;
+        summary.message = e.what();
+        break;
+      }
+    }
+    const SimTK::State& s = integ.state();
+    const ControlInput in = Observe(arm, s);
+    summary.max_penetration = std::max(summary.max_penetration, in.max_penetration);
+    if (k == ticks) {
+      // Last row: the final state, with the excitations held over the last interval.
+      record_row(s, in, arm.excitations(s), arm.reserve_torques(s));
+      break;
+    }
+    ControlOutput out;
+    out.excitations = arm.excitations(s);
+    controller(in, out);
+    if (out.excitations.size() != n)
+      throw InputError("", "controller", "expected " + std::to_string(n) + " excitations, got " +
+                                             std::to_string(out.excitations.size()));
+    const Eigen::VectorXd u = out.excitations.cwiseMax(0.0).cwiseMin(1.0);
+    record_row(s, in, u, out.reserve_torques);
+    SimTK::State& w = integ.UpdState();
+    arm.SetExcitations(w, u);
+    arm.SetReserveTorques(w, out.reserve_torques);
+    if (out.stop) {
+      summary.status = TrialSummary::Status::kStoppedByController;
+      summary.message = "stopped by the controller at t = " + std::to_string(in.t) + " s";
+      break;
+    }
+  }
+  summary.final_state = integ.state();
+  summary.sim_time = integ.time() - t0;
+  summary.steps = integ.num_steps();
+  summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (summary.message.empty()) summary.message = "completed " + std::to_string(summary.sim_time) + " s";
+  return summary;
+}
+
+Controller ConstantExcitation(const Eigen::VectorXd& u) {
+  return [u](const ControlInput&, ControlOutput& out) { out.excitations = u; };
+}
+
+}  // namespace msk
