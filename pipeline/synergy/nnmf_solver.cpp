@@ -1,0 +1,529 @@
+#include "pipeline/synergy/nnmf_solver.h"
+
+#include "pipeline/synergy/random.h"
+#include "pipeline/synergy/sparseness.h"
+#include "pipeline/synergy/vaf.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+namespace msk {
+namespace nnmf_detail {
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Below this fraction of ‖A‖²_F the Gram form of f (a difference of terms of
+// size ‖A‖²_F) has lost too many digits; f is then computed directly.
+constexpr double kDirectObjectiveBelow = 1e-6;
+// f ≤ kExactFit·‖A‖²_F is an exact fit (VAF = 1 to 13 digits).
+constexpr double kExactFit = 1e-13;
+// The sparse W line search gives up when η falls below this multiple of η₀.
+constexpr double kMinStepRatio = 1e-14;
+// HALS sweeps of the pass that computes the starting H from the starting W.
+constexpr int kStartSweeps = 3;
+// Extrapolation of the unconstrained solver (Ang & Gillis 2019, Neural Comput.
+// 31:417, "HER" with their recommended factors).
+constexpr double kBetaInitial = 0.5;
+constexpr double kBetaGrow = 1.1;      // γ: β ← min(β̄, γβ) after a success
+constexpr double kBetaCapGrow = 1.05;  // γ̄: β̄ ← min(1, γ̄β̄) after a success
+constexpr double kBetaShrink = 1.5;    // η: β̄ ← β, β ← β/η after a failure
+
+enum class HKernel { kMultiplicative, kHals };
+
+// Statistics of H that every W update and f need: AHt = A Hᵀ (m×l), HHt = H Hᵀ (l×l).
+struct Stats {
+  MatrixXd AHt, HHt;
+};
+
+// f(W, H) = ‖A‖² − 2⟨W, AHᵀ⟩ + ⟨WᵀW, HHᵀ⟩: O(m l²) instead of O(m l n).
+double GramObjective(double a2, const MatrixXd& W, const Stats& s) {
+  const MatrixXd G = W.transpose() * W;
+  return a2 - 2.0 * W.cwiseProduct(s.AHt).sum() + G.cwiseProduct(s.HHt).sum();
+}
+
+// Start of an H update extrapolated from the previous iterate:
+// H_start = max(0, H + β(H − H_prev)), with H_true = Ht·diag(scale) as below.
+struct Extrapolation {
+  double beta = 0.0;                     // 0: start from H itself
+  const MatrixXd* Ht_prev = nullptr;     // n×l
+  const VectorXd* prev_scale = nullptr;  // l
+};
+
+// One pass over A, block by block of columns: updates every column h_j of H
+// given W (independent l-dimensional problems), writing the updated H and its
+// statistics. H is held transposed (Ht = Hᵀ, n×l), so row k of H is a
+// contiguous column of Ht and every update below is a vector operation over
+// the block's columns (no serial dependency chain per column).
+// H_true = Htin·diag(scale) (pending row scaling, see RescaleRows).
+//   kHals: `sweeps` Gauss–Seidel sweeps over k of exact coordinate minimisation
+//          H_k ← max(0, H_k − (G_k·H − B_k)/G_kk),  B = WᵀA, G = WᵀW
+//          (row-wise HALS restricted to the block: the rows only couple within
+//          a column, so blockwise and whole-matrix HALS are the same update);
+//   kMultiplicative: H ← H ⊙ B ⊘ (G H)  (Eq. 25).
+// Each block of A is read once from memory and reused from cache for AHᵀ.
+// L is the rank at compile time (fixed-size Eigen types) or Eigen::Dynamic.
+// The block size is a constant, so results do not depend on the machine.
+template <int L>
+void HPassFixed(const MatrixXd& A, const MatrixXd& W, const VectorXd& scale, const MatrixXd& Htin,
+                const Extrapolation& ex, HKernel kernel, int sweeps, MatrixXd* Htout,
+                Stats* stats) {
+  constexpr Index kBlock = 256;  // 16×256 doubles of A = 32 KiB: stays in L1/L2
+  const Index m = A.rows(), n = A.cols(), l = W.cols();
+  using Square = Eigen::Matrix<double, L, L>;
+  using Panel = Eigen::Matrix<double, Eigen::Dynamic, L>;
+  const Square G = W.transpose() * W;
+  Eigen::Matrix<double, L, 1> inv_diag(l);
+  for (Index k = 0; k < l; ++k) inv_diag[k] = G(k, k) > 0.0 ? 1.0 / G(k, k) : 0.0;
+  const Panel Wf = W;
+  const Index block = std::min(kBlock, n);
+  Panel bt(block, l), t(block, l), d(block, l);
+  VectorXd dk(block);
+  Panel aht = Panel::Zero(m, l);
+  Square hht = Square::Zero(l, l);
+  Htout->resize(n, l);
+  for (Index j0 = 0; j0 < n; j0 += block) {
+    const Index b = std::min(block, n - j0);
+    const auto a_block = A.middleCols(j0, b);
+    auto B = bt.topRows(b);
+    auto T = t.topRows(b);
+    B.noalias() = a_block.transpose() * Wf;
+    T = Htin.middleRows(j0, b) * scale.asDiagonal();
+    if (ex.beta > 0.0) {
+      T = (T + ex.beta * (T - ex.Ht_prev->middleRows(j0, b) * ex.prev_scale->asDiagonal()))
+              .cwiseMax(0.0);
+    }
+    if (kernel == HKernel::kHals) {
+      for (int s = 0; s < sweeps; ++s) {
+        for (Index k = 0; k < l; ++k) {
+          if (inv_diag[k] == 0.0) continue;  // zero column of W: H_k does not matter
+          auto Dk = dk.head(b);
+          Dk.noalias() = T * G.col(k);
+          T.col(k) = (T.col(k) - (Dk - B.col(k)) * inv_diag[k]).cwiseMax(0.0);
+        }
+      }
+    } else {
+      auto D = d.topRows(b);
+      D.noalias() = T * G;
+      // Where (GH)_kj = 0 the entry (or W's column) is zero and stays as it is.
+      T = (D.array() > 0.0).select(T.array() * B.array() / D.array(), T.array());
+    }
+    Htout->middleRows(j0, b) = T;
+    aht.noalias() += a_block * T;
+    hht.noalias() += T.transpose() * T;
+  }
+  stats->AHt = aht;
+  stats->HHt = hht;
+}
+
+void HPass(const MatrixXd& A, const MatrixXd& W, const VectorXd& scale, const MatrixXd& Htin,
+           const Extrapolation& ex, HKernel kernel, int sweeps, MatrixXd* Htout, Stats* stats) {
+  switch (W.cols()) {
+    case 2: return HPassFixed<2>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+    case 3: return HPassFixed<3>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+    case 4: return HPassFixed<4>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+    case 5: return HPassFixed<5>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+    case 6: return HPassFixed<6>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+    case 7: return HPassFixed<7>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+    case 8: return HPassFixed<8>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+    // Rank 1 goes the dynamic way: GCC mis-diagnoses Eigen's 1×1 fixed-size
+    // products (-Warray-bounds), and rank 1 is no hot path.
+    default: return HPassFixed<Eigen::Dynamic>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
+  }
+}
+
+// HALS on the columns of W given the statistics of H (exact coordinate
+// minimisation of each column, Gauss–Seidel over k):
+//   W_k ← max(0, W_k + ((AHᵀ)_k − W (HHᵀ)_k)/(HHᵀ)_kk).
+void HalsW(const Stats& s, int sweeps, MatrixXd* W) {
+  const Index l = W->cols();
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (Index k = 0; k < l; ++k) {
+      const double hkk = s.HHt(k, k);
+      if (!(hkk > 0.0)) continue;  // zero row of H: W_k does not matter
+      W->col(k) = (W->col(k) + (s.AHt.col(k) - (*W) * s.HHt.col(k)) / hkk).cwiseMax(0.0);
+    }
+  }
+}
+
+// Lee & Seung: W ← W ⊙ (AHᵀ) ⊘ (W HHᵀ).
+void MultiplicativeW(const Stats& s, MatrixXd* W) {
+  const MatrixXd denominator = (*W) * s.HHt;
+  for (Index k = 0; k < W->cols(); ++k) {
+    for (Index i = 0; i < W->rows(); ++i) {
+      if (denominator(i, k) > 0.0) (*W)(i, k) *= s.AHt(i, k) / denominator(i, k);
+    }
+  }
+}
+
+// Rescales row k of H_true by factor[k] (through the pending scale) and the
+// statistics with it; W's columns take the inverse so WH is unchanged.
+// Non-positive or non-finite factors (zero rows/columns) are skipped.
+VectorXd RescaleRows(const VectorXd& factor, MatrixXd* W, VectorXd* scale, Stats* s) {
+  VectorXd applied = VectorXd::Ones(W->cols());
+  for (Index k = 0; k < W->cols(); ++k) {
+    const double f = factor[k];
+    if (!(f > 0.0) || !std::isfinite(f)) continue;
+    applied[k] = f;
+    (*scale)[k] *= f;
+    W->col(k) /= f;
+    s->AHt.col(k) *= f;
+    s->HHt.row(k) *= f;
+    s->HHt.col(k) *= f;
+  }
+  return applied;
+}
+
+// NNDSVDa start (Boutsidis & Gallopoulos 2008, with zeros filled by the mean
+// of A as in scikit-learn's "nndsvda"): from the l leading singular triplets
+// (σ_k, u_k, v_k) of A, W_k = sqrt(σ_k s_k)·p_k and H_k = sqrt(σ_k s_k)·q_k,
+// where (p_k, q_k) is the unit-normalised positive or negative part of
+// (u_k, v_k), whichever has the larger product of norms s_k (the first
+// triplet is taken in absolute value). The singular vectors come from the
+// eigen-decomposition of the m×m matrix AAᵀ (m is small), v_k = Aᵀu_k/σ_k.
+void NndsvdaStart(const MatrixXd& A, MatrixXd* W, MatrixXd* Ht) {
+  const Index m = A.rows(), l = W->cols();
+  MatrixXd C = MatrixXd::Zero(m, m);
+  C.selfadjointView<Eigen::Lower>().rankUpdate(A);
+  const MatrixXd full = C.selfadjointView<Eigen::Lower>();
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(full);
+  // Leading l eigenvectors (the solver sorts eigenvalues in increasing order).
+  MatrixXd U(m, l);
+  VectorXd sigma(l);
+  for (Index k = 0; k < l; ++k) {
+    U.col(k) = eig.eigenvectors().col(m - 1 - k);
+    sigma[k] = std::sqrt(std::max(eig.eigenvalues()[m - 1 - k], 0.0));
+  }
+  MatrixXd V = A.transpose() * U;  // n×l, column k = σ_k v_k
+  for (Index k = 0; k < l; ++k) {
+    if (sigma[k] > 0.0) V.col(k) /= sigma[k];
+  }
+  for (Index k = 0; k < l; ++k) {
+    const VectorXd u = U.col(k), v = V.col(k);
+    if (k == 0) {
+      W->col(k) = std::sqrt(sigma[k]) * u.cwiseAbs();
+      Ht->col(k) = std::sqrt(sigma[k]) * v.cwiseAbs();
+      continue;
+    }
+    const VectorXd up = u.cwiseMax(0.0), un = (-u).cwiseMax(0.0);
+    const VectorXd vp = v.cwiseMax(0.0), vn = (-v).cwiseMax(0.0);
+    const double mp = up.norm() * vp.norm(), mn = un.norm() * vn.norm();
+    const bool positive = mp > mn;
+    const VectorXd& p = positive ? up : un;
+    const VectorXd& q = positive ? vp : vn;
+    const double lambda = std::sqrt(sigma[k] * (positive ? mp : mn));
+    const double pn = p.norm(), qn = q.norm();
+    W->col(k) = pn > 0.0 ? VectorXd(lambda * p / pn) : VectorXd::Zero(m);
+    Ht->col(k) = qn > 0.0 ? VectorXd(lambda * q / qn) : VectorXd::Zero(Ht->rows());
+  }
+  // Zeros would stay zero under the multiplicative rule and slow HALS down:
+  // fill them with the mean of A ("nndsvda").
+  const double fill = A.mean();
+  const double eps = 1e-12 * std::max(W->maxCoeff(), Ht->maxCoeff());
+  *W = (W->array() <= eps).select(fill, W->array());
+  *Ht = (Ht->array() <= eps).select(fill, Ht->array());
+}
+
+std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, fmt, a, b, c);
+  return buffer;
+}
+
+// The state of one restart and its two algorithms.
+class Run {
+ public:
+  Run(const MatrixXd& A, double a2, const NnmfOptions& o, uint64_t seed, bool svd_start)
+      : A_(A), a2_(a2), o_(o), m_(A.rows()), n_(A.cols()), l_(o.rank),
+        sparse_(o.sparseness_w.has_value()), target_(sparse_ ? *o.sparseness_w : 0.0) {
+    const bool hals_h = sparse_ ? o.h_update == NnmfHUpdate::kHals
+                                : o.unconstrained_solver == NnmfUnconstrainedSolver::kHals;
+    kernel_ = hals_h ? HKernel::kHals : HKernel::kMultiplicative;
+    h_sweeps_ = hals_h ? o.hals_h_sweeps : 1;
+    Start(seed, svd_start);
+  }
+
+  RunOutput Solve() {
+    if (sparse_) {
+      SolveSparse();
+    } else {
+      SolveUnconstrained();
+    }
+    return Finish();
+  }
+
+ private:
+  // f of (Wc, H_true = Hts·diag(sc)) whose statistics are s.
+  double Objective(const MatrixXd& Wc, const Stats& s, const MatrixXd& Hts, const VectorXd& sc) const {
+    const double f = GramObjective(a2_, Wc, s);
+    if (f < kDirectObjectiveBelow * a2_) {
+      return ResidualSquaredNorm(A_, Wc * sc.asDiagonal(), Hts.transpose());
+    }
+    return f;
+  }
+
+  // W from U(0, 1] (or NNDSVDa), unit columns, projected to the target
+  // sparseness. H: for the HALS kernel, one HALS pass from the NNDSVDa H or
+  // from H = 0 (coordinate descent needs no positive start, and its output
+  // statistics give f₀ without another pass over A); for the multiplicative
+  // kernel (which can never leave a zero) U(0, 1] or NNDSVDa, scaled by the
+  // best multiple α = ⟨A, WH⟩/‖WH‖².
+  void Start(uint64_t seed, bool svd_start) {
+    W_.resize(m_, l_);
+    Ht_.resize(n_, l_);
+    Rng rng(seed);
+    if (svd_start) {
+      NndsvdaStart(A_, &W_, &Ht_);
+    } else {
+      for (Index k = 0; k < l_; ++k)
+        for (Index i = 0; i < m_; ++i) W_(i, k) = 1.0 - rng.Uniform();
+    }
+    for (Index k = 0; k < l_; ++k) {
+      W_.col(k).normalize();
+      if (sparse_) W_.col(k) = ProjectToSparseness(W_.col(k), target_);
+    }
+    scale_ = VectorXd::Ones(l_);
+    ones_ = VectorXd::Ones(l_);
+    if (kernel_ == HKernel::kHals) {
+      if (!svd_start) Ht_.setZero();
+      HPass(A_, W_, scale_, Ht_, Extrapolation{}, HKernel::kHals, kStartSweeps, &Htbuf_, &st_);
+      Ht_.swap(Htbuf_);
+    } else {
+      if (!svd_start) {
+        for (Index j = 0; j < n_; ++j)
+          for (Index k = 0; k < l_; ++k) Ht_(j, k) = 1.0 - rng.Uniform();
+      }
+      st_ = Stats{A_ * Ht_, Ht_.transpose() * Ht_};
+      const double num = W_.cwiseProduct(st_.AHt).sum();
+      const double den = (W_.transpose() * W_).cwiseProduct(st_.HHt).sum();
+      if (num > 0.0 && den > 0.0) {
+        const double alpha = num / den;
+        Ht_ *= alpha;
+        st_.AHt *= alpha;
+        st_.HHt *= alpha * alpha;
+      }
+    }
+    f_ = Objective(W_, st_, Ht_, scale_);
+    out_.initial_objective = f_;
+    f_all_.assign(1, f_);
+  }
+
+  // Convergence test after iteration k = it_ (sets status and message).
+  bool Converged() {
+    const int k = it_;
+    if (f_ <= kExactFit * a2_) {
+      out_.status = NnmfTermination::kConvergence;
+      out_.message = Format("exact fit: f = %.3g <= 1e-13 ||A||^2 after %.0f iterations", f_, k);
+      return true;
+    }
+    if (k >= o_.window) {
+      const double f_old = f_all_[k - o_.window];
+      const double decrease = f_old - f_;
+      if (decrease <= o_.tolerance * f_old) {
+        out_.status = NnmfTermination::kConvergence;
+        out_.message = Format("relative decrease of f over the window %.3g <= tolerance %.3g "
+                              "after %.0f iterations",
+                              decrease / f_old, o_.tolerance, k);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Hoyer (2004): H update (Eq. 25 or HALS) accepted if f does not increase;
+  // rows of H to unit norm; projected gradient step on W with the adaptive step.
+  void SolveSparse() {
+    MatrixXd Wn(m_, l_);
+    double eta = 0.0, eta0 = 0.0;
+    bool done = false;
+    while (!done && it_ < o_.max_iterations) {
+      ++it_;
+      HPass(A_, W_, scale_, Ht_, Extrapolation{}, kernel_, h_sweeps_, &Htbuf_, &cand_);
+      const double fh = Objective(W_, cand_, Htbuf_, ones_);
+      if (fh <= f_) {
+        Ht_.swap(Htbuf_);
+        scale_.setOnes();
+        std::swap(st_, cand_);
+        f_ = fh;
+      } else {
+        ++out_.rejected_updates;
+      }
+      // Unit-norm rows of H: ∇_W f then has Lipschitz constant λ_max(HHᵀ) ∈ [1, l]
+      // whatever the scale of A, so η₀ = 1/λ_max needs no tuning to the data.
+      RescaleRows(st_.HHt.diagonal().cwiseSqrt().cwiseInverse(), &W_, &scale_, &st_);
+      const MatrixXd grad = W_ * st_.HHt - st_.AHt;  // ½∇_W f = (WH − A)Hᵀ (Eq. 22)
+      if (eta0 == 0.0) {
+        const double lmax = Eigen::SelfAdjointEigenSolver<MatrixXd>(st_.HHt, Eigen::EigenvaluesOnly)
+                                .eigenvalues()
+                                .maxCoeff();
+        eta0 = lmax > 0.0 ? 1.0 / lmax : 1.0;
+        eta = eta0;
+      }
+      bool accepted = false;
+      double fw = f_;
+      while (eta >= kMinStepRatio * eta0) {
+        Wn = W_ - eta * grad;
+        for (Index k = 0; k < l_; ++k) Wn.col(k) = ProjectToSparseness(Wn.col(k), target_);
+        fw = Objective(Wn, st_, Ht_, scale_);
+        if (fw <= f_) {
+          accepted = true;
+          break;
+        }
+        eta *= 0.5;
+      }
+      if (accepted) {
+        W_.swap(Wn);
+        f_ = fw;
+        eta *= 1.2;
+      } else {
+        out_.status = NnmfTermination::kStepUnderflow;
+        out_.message = Format("no descent step for W down to step %.3g (%.0e of the initial "
+                              "step) after %.0f iterations: stationary point",
+                              eta, kMinStepRatio, it_);
+        done = true;
+      }
+      f_all_.push_back(f_);
+      if (!done) done = Converged();
+    }
+    if (!done) NoConvergence();
+  }
+
+  // One iteration = W update (HALS sweeps or multiplicative) from the
+  // statistics of H, then one pass over A updating H with the extrapolated
+  // W_y = max(0, W_n + β(W_n − W_n,prev)) from the extrapolated start
+  // max(0, H + β(H − H_prev)); the pair (W_y, H_new) is accepted only if f
+  // does not increase. Extrapolating W costs nothing (m×l); β adapts as in
+  // Ang & Gillis (2019): after a success β ← min(β̄, γβ), β̄ ← min(1, γ̄β̄);
+  // after a failure β̄ ← β, β ← β/η and the next iteration is a plain one
+  // (plain HALS cannot increase f in exact arithmetic).
+  void SolveUnconstrained() {
+    MatrixXd Wn(m_, l_), Wy(m_, l_), Wn_prev(m_, l_), Ht_prev;
+    VectorXd prev_scale = scale_;
+    bool have_prev = false;
+    double beta = o_.extrapolate ? kBetaInitial : 0.0, beta_cap = 1.0;
+    bool done = false;
+    while (!done && it_ < o_.max_iterations) {
+      ++it_;
+      Wn = W_;
+      if (kernel_ == HKernel::kHals) {
+        HalsW(st_, o_.hals_w_sweeps, &Wn);
+      } else {
+        MultiplicativeW(st_, &Wn);
+      }
+      const bool extrapolated = have_prev && beta > 0.0;
+      Extrapolation ex;
+      if (extrapolated) {
+        Wy = (Wn + beta * (Wn - Wn_prev)).cwiseMax(0.0);
+        ex = Extrapolation{beta, &Ht_prev, &prev_scale};
+      } else {
+        Wy = Wn;
+      }
+      HPass(A_, Wy, scale_, Ht_, ex, kernel_, h_sweeps_, &Htbuf_, &cand_);
+      const double fn = Objective(Wy, cand_, Htbuf_, ones_);
+      if (fn <= f_) {
+        // Rotate the H buffers: previous ← current ← new (the old previous
+        // buffer becomes the next output).
+        if (o_.extrapolate) {
+          Ht_prev.swap(Ht_);
+          prev_scale = scale_;
+          Ht_.swap(Htbuf_);
+        } else {
+          Ht_.swap(Htbuf_);
+        }
+        W_ = Wy;
+        Wn_prev = Wn;
+        scale_.setOnes();
+        std::swap(st_, cand_);
+        f_ = fn;
+        // Unit-norm columns of W (H rows inversely): keeps WᵀW well scaled;
+        // W_n,prev is expressed in the same scaling for the next extrapolation.
+        const VectorXd applied = RescaleRows(W_.colwise().norm().transpose(), &W_, &scale_, &st_);
+        Wn_prev = Wn_prev * applied.cwiseInverse().asDiagonal();
+        have_prev = true;
+        if (extrapolated) {
+          beta_cap = std::min(1.0, kBetaCapGrow * beta_cap);
+          beta = std::min(beta_cap, kBetaGrow * beta);
+        }
+      } else if (extrapolated) {
+        ++out_.rejected_extrapolations;
+        beta_cap = beta;
+        beta /= kBetaShrink;
+        have_prev = false;
+      } else {
+        ++out_.rejected_updates;
+      }
+      f_all_.push_back(f_);
+      done = Converged();
+    }
+    if (!done) NoConvergence();
+  }
+
+  void NoConvergence() {
+    out_.status = NnmfTermination::kNoConvergence;
+    const int k = it_;
+    const double rel = k >= o_.window ? (f_all_[k - o_.window] - f_) / f_all_[k - o_.window] : 1.0;
+    out_.message = Format("max_iterations = %.0f reached; last relative decrease over the window "
+                          "%.3g (tolerance %.3g)",
+                          o_.max_iterations, rel, o_.tolerance);
+  }
+
+  // H_true, W with unit-norm columns (a zero column stays zero), and the
+  // objective computed directly (not from the Gram form).
+  RunOutput Finish() {
+    MatrixXd H = scale_.asDiagonal() * Ht_.transpose();
+    for (Index k = 0; k < l_; ++k) {
+      const double norm = W_.col(k).norm();
+      if (norm > 0.0) {
+        W_.col(k) /= norm;
+        H.row(k) *= norm;
+      }
+    }
+    out_.iterations = it_;
+    if (o_.record_history) out_.history.assign(f_all_.begin() + 1, f_all_.end());
+    out_.row_residuals = RowResidualSquaredNorms(A_, W_, H);
+    out_.objective = out_.row_residuals.sum();
+    out_.W = std::move(W_);
+    out_.H = std::move(H);
+    return std::move(out_);
+  }
+
+  const MatrixXd& A_;
+  const double a2_;
+  const NnmfOptions& o_;
+  const Index m_, n_, l_;
+  const bool sparse_;
+  const double target_;
+  HKernel kernel_ = HKernel::kHals;
+  int h_sweeps_ = 1;
+  MatrixXd W_, Ht_, Htbuf_;  // H is held transposed: Ht = Hᵀ (n×l)
+  VectorXd scale_, ones_;    // H_true = diag(scale_)·Ht_ᵀ
+  Stats st_, cand_;
+  double f_ = 0.0;
+  std::vector<double> f_all_;  // f_all_[k] = f after iteration k (k = 0: start)
+  int it_ = 0;
+  RunOutput out_;
+};
+
+}  // namespace
+
+std::string AlgorithmName(const NnmfOptions& o) {
+  if (o.sparseness_w) {
+    return o.h_update == NnmfHUpdate::kHals ? "hoyer-pg+hals" : "hoyer-pg+mu";
+  }
+  const std::string base = o.unconstrained_solver == NnmfUnconstrainedSolver::kHals ? "hals" : "mu";
+  return o.extrapolate ? base + "+extrapolation" : base;
+}
+
+RunOutput RunOnce(const MatrixXd& A, double a2, const NnmfOptions& o, uint64_t seed,
+                  bool svd_start) {
+  return Run(A, a2, o, seed, svd_start).Solve();
+}
+
+}  // namespace nnmf_detail
+}  // namespace msk
