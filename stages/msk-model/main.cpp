@@ -1,0 +1,179 @@
+// msk-model --model F <subcommand>: checks of the arm model, JSON on stdout.
+//   moment-arms [--q-deg a,b,c,d,e]   R by virtual work and as −∂l/∂q (central differences)
+//   contact-check --theta-x-deg A --theta-y-deg B --x-mm X --y-mm Y
+//                                     free peg pushed onto the hole (RunContactCheck)
+//   simulate --duration S --excitation U [--integrator cpodes|rk-merson] [--accuracy A]
+//                                     whole arm, constant excitations, peg in the hole
+// Coordinates in docs/model.md; all numbers SI unless the key says _mm / _deg.
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/core/error.h"
+#include "pipeline/model/arm.h"
+#include "pipeline/model/contact_check.h"
+#include "pipeline/sim/trial_simulator.h"
+#include "stages/common/stage_main.h"
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::vector<double> ToStd(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+msk::Vector5d ParseQDeg(const std::string& text, const msk::Arm& arm) {
+  msk::Vector5d q;
+  for (int k = 0; k < 5; ++k) q[k] = arm.spec().insertion_posture[k];
+  if (text.empty()) return q;
+  std::stringstream ss(text);
+  std::string item;
+  int k = 0;
+  while (std::getline(ss, item, ',')) {
+    if (k >= 5) throw msk::InputError("", "--q-deg", "expected 5 comma-separated angles in degrees");
+    try {
+      size_t used = 0;
+      q[k] = std::stod(item, &used) * kDeg;
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw msk::InputError("", "--q-deg", "not a number: \"" + item + "\"");
+    }
+    ++k;
+  }
+  if (k != 5) throw msk::InputError("", "--q-deg", "expected 5 comma-separated angles in degrees");
+  return q;
+}
+
+nlohmann::json MomentArms(const std::string& model, const std::string& q_deg) {
+  msk::ArmOptions opt;
+  opt.contact = false;
+  const msk::Arm arm(msk::LoadModelSpec(model), opt);
+  SimTK::State s = arm.DefaultState();
+  const msk::Vector5d q = ParseQDeg(q_deg, arm);
+  arm.SetQ(s, q);
+  const Eigen::MatrixXd R = arm.MomentArms(s), Rfd = arm.MomentArmsByFiniteDifference(s);
+  nlohmann::json out = {{"model", model}, {"coordinates", arm.coordinate_names()}, {"q_rad", ToStd(q)},
+                        {"q_deg", ToStd(q / kDeg)}, {"finite_difference_step_rad", 1e-6}, {"units", "m"}};
+  double worst = 0;
+  nlohmann::json muscles = nlohmann::json::array();
+  for (int i = 0; i < arm.num_muscles(); ++i) {
+    const Eigen::VectorXd vw = R.row(i).transpose(), fd = Rfd.row(i).transpose();
+    worst = std::max(worst, (vw - fd).cwiseAbs().maxCoeff());
+    muscles.push_back({{"name", arm.muscle_names()[i]}, {"virtual_work", ToStd(vw)}, {"finite_difference", ToStd(fd)},
+                       {"difference", ToStd(vw - fd)}});
+  }
+  out["muscles"] = muscles;
+  out["max_abs_difference"] = worst;
+  return out;
+}
+
+nlohmann::json ContactCheck(const std::string& model, double tx_deg, double ty_deg, double x_mm, double y_mm) {
+  msk::ArmOptions opt;
+  opt.muscles = false;
+  const msk::Arm arm(msk::LoadModelSpec(model), opt);  // reads and checks the peg/hole/contact sections
+  msk::ContactCheckOptions o;
+  o.theta_x = tx_deg * kDeg;
+  o.theta_y = ty_deg * kDeg;
+  o.x = x_mm / 1000;
+  o.y = y_mm / 1000;
+  const msk::ContactCheckResult r = msk::RunContactCheck(arm.geometry(), arm.contact_parameters(), o);
+  nlohmann::json out = {{"model", model},
+                        {"theta_x_deg", tx_deg},
+                        {"theta_y_deg", ty_deg},
+                        {"start_x_mm", x_mm},
+                        {"start_y_mm", y_mm},
+                        {"status", msk::ToString(r.status)},
+                        {"message", r.message},
+                        {"x_mm", r.x * 1000},
+                        {"y_mm", r.y * 1000},
+                        {"z_mm", r.z * 1000},
+                        {"max_penetration_mm", r.max_penetration * 1000},
+                        {"settled_penetration_mm", r.settled_penetration * 1000},
+                        {"final_speed_m_per_s", r.final_speed},
+                        {"num_contacts", r.num_contacts},
+                        {"sim_time_s", r.sim_time},
+                        {"wall_time_s", r.wall_time},
+                        {"steps", r.steps}};
+  out["analytic"] = {{"exists", r.analytic.exists},
+                     {"tilt_deg", r.analytic.tilt / kDeg},
+                     {"critical_tilt_deg", r.analytic.critical_tilt / kDeg},
+                     {"x_mm", r.analytic.position.x() * 1000},
+                     {"y_mm", r.analytic.position.y() * 1000},
+                     {"z_mm", r.analytic.position.z() * 1000}};
+  if (r.analytic.exists) out["error_mm"] = r.error * 1000;
+  return out;
+}
+
+nlohmann::json Simulate(const std::string& model, double duration, double excitation, const std::string& method,
+                        double accuracy, double control_rate) {
+  if (!(excitation >= 0 && excitation <= 1)) throw msk::InputError("", "--excitation", "expected 0 <= U <= 1");
+  if (!(control_rate > 0)) throw msk::InputError("", "--control-rate", "expected a rate > 0 Hz");
+  const msk::Arm arm(msk::LoadModelSpec(model));
+  SimTK::State s = arm.DefaultState();
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), excitation);
+  arm.SetExcitations(s, u);
+  arm.SetActivations(s, u.cwiseMax(arm.spec().minimum_activation));
+  arm.EquilibrateMuscles(s);
+  msk::TrialOptions opt;
+  opt.duration = duration;
+  opt.control_period = 1.0 / control_rate;
+  opt.integrator.method = msk::ParseIntegratorMethod(method);
+  opt.integrator.accuracy = accuracy;
+  msk::TrialRecord rec;
+  const msk::TrialSummary sum = msk::RunTrial(arm, s, opt, msk::ConstantExcitation(u), &rec);
+  if (sum.status == msk::TrialSummary::Status::kIntegratorFailed) throw msk::NumericalError(sum.message);
+  int touching = 0;
+  for (int t : rec.touching) touching += t;
+  const msk::PegPose p = arm.PegPoseInHole(sum.final_state);
+  return {{"model", model},
+          {"integrator", method},
+          {"accuracy", accuracy},
+          {"control_rate_hz", control_rate},
+          {"excitation", excitation},
+          {"simulated_time_s", sum.sim_time},
+          {"wall_time_s", sum.wall_time},
+          {"real_time_factor", sum.sim_time / sum.wall_time},
+          {"steps", sum.steps},
+          {"touching_fraction", rec.rows() ? double(touching) / rec.rows() : 0.0},
+          {"max_penetration_mm", sum.max_penetration * 1000},
+          {"final_q_deg", ToStd(arm.q(sum.final_state) / kDeg)},
+          {"final_peg_position_mm", {p.x * 1000, p.y * 1000, p.z * 1000}},
+          {"final_peg_orientation_deg", {p.theta_x / kDeg, p.theta_y / kDeg, p.theta_z / kDeg}}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string model = msk::DefaultModelPath(), q_deg, method = "cpodes";
+  double tx = 17.3, ty = 0, x_mm = 0, y_mm = 0, duration = 1.0, excitation = 0.05, accuracy = 1e-4, rate = 100;
+  CLI::App* moment_arms = nullptr;
+  CLI::App* contact = nullptr;
+  CLI::App* simulate = nullptr;
+  return msk::stage::MainWithApp(
+      argc, argv, {"msk-model", "Check the arm model: moment arms, peg-hole contact, whole-arm simulation"},
+      [&](CLI::App& app) {
+        app.add_option("--model", model, "model file (datasets/models/arm16.json)");
+        app.require_subcommand(1);
+        moment_arms = app.add_subcommand("moment-arms", "moment arms by virtual work and as -dl/dq");
+        moment_arms->add_option("--q-deg", q_deg, "5 joint angles [deg] (default: insertion posture)");
+        contact = app.add_subcommand("contact-check", "free peg pushed down onto the hole (ARIE bowl)");
+        contact->add_option("--theta-x-deg", tx, "fixed peg rotation about hole x [deg]");
+        contact->add_option("--theta-y-deg", ty, "then about the peg's y [deg]");
+        contact->add_option("--x-mm", x_mm, "start x of the bottom-face centre [mm]");
+        contact->add_option("--y-mm", y_mm, "start y of the bottom-face centre [mm]");
+        simulate = app.add_subcommand("simulate", "whole arm, constant excitations, peg in the hole");
+        simulate->add_option("--duration", duration, "simulated time [s]")->check(CLI::PositiveNumber);
+        simulate->add_option("--excitation", excitation, "excitation of every muscle [0..1]");
+        simulate->add_option("--integrator", method, "cpodes | rk-merson");
+        simulate->add_option("--accuracy", accuracy, "integrator relative accuracy");
+        simulate->add_option("--control-rate", rate, "controller (zero-order hold) rate [Hz]");
+      },
+      [&](CLI::App&) {
+        nlohmann::json out;
+        if (moment_arms->parsed()) out = MomentArms(model, q_deg);
+        if (contact->parsed()) out = ContactCheck(model, tx, ty, x_mm, y_mm);
+        if (simulate->parsed()) out = Simulate(model, duration, excitation, method, accuracy, rate);
+        std::cout << out.dump(2) << "\n";
+      });
+}
