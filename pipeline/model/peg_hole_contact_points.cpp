@@ -210,7 +210,12 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
   // ---- rim against the top face and the hole bottom (planes) --------------
   const double az = f.ex.z(), bz = f.ey.z();
   const double m = r * std::hypot(az, bz);  // half the rim's height range
-  const double phi_low = m > 0 ? std::atan2(-bz, -az) : 0.0;
+  // A level rim has no lowest point; take the rim point farthest from the
+  // hole axis, the one that stands on the top face if the peg straddles the mouth.
+  const bool level = m <= 1e-12 * r;
+  const double phi_low = !level ? std::atan2(-bz, -az)
+                                : std::atan2(p.dot(f.ey) - p.z() * f.ey.z(),
+                                             p.dot(f.ex) - p.z() * f.ex.z());
   AddRimPlaneContacts(
       f, phi_low, ContactFeature::kRimTopFace,
       [&](const Eigen::Vector3d& X, double* d) {
@@ -275,7 +280,9 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
   // ---- hole edge circle against the peg's bottom face: highest point ------
   {
     const double ah = std::hypot(f.a.x(), f.a.y());
-    const double psi0 = ah > 0 ? std::atan2(f.a.y(), f.a.x()) : 0.0;
+    // Level peg: every edge point is equally high; take the one nearest the
+    // peg's centre, which is under the bottom face if any is.
+    const double psi0 = ah > 1e-12 ? std::atan2(f.a.y(), f.a.x()) : std::atan2(p.y(), p.x());
     auto depth_of = [&](double psi, double* d) {
       const Eigen::Vector3d v = Edge(R, psi) - p;
       const double s = v.dot(f.a);
@@ -302,40 +309,63 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
   }
 
   // ---- rim crossing the hole's top edge: edge against edge ----------------
+  // Seeds: the rim points at z = 0 near the edge circle. A (nearly) level rim
+  // pressed just below z = 0 across the mouth crosses the top face nowhere;
+  // there the seeds are its crossings of the bore cylinder rho = R, provided
+  // the rim reaches far over the top face (max rho - R > capture depth, so
+  // this is a peg standing across the mouth, not a rim pressing the wall
+  // just below it, which the wall contact handles).
+  std::vector<double> seeds;
   if (m > 0 && std::abs(p.z() / m) <= 1) {
     const double half = std::acos(p.z() / m);
-    std::vector<double> accepted;
     for (double seed : {phi_low + half, phi_low - half}) {
-      const Eigen::Vector3d P0 = f.Rim(seed);
-      if (std::abs(Rho(P0) - R) > 20 * cap) continue;  // crossing far from the edge
-      double phi = seed, psi = std::atan2(P0.y(), P0.x());
-      if (!CommonPerpendicular(f, R, &phi, &psi)) continue;
-      phi = WrapAngle(phi);
-      bool dup = false;
-      for (double q : accepted) {
-        const double dphi = std::abs(WrapAngle(phi - q + kPi) - kPi);
-        if (dphi < 1e-9) dup = true;
-      }
-      if (dup) continue;
-      const Eigen::Vector3d P = f.Rim(phi), Q = Edge(R, psi);
-      const Eigen::Vector3d w = Q - P;
-      const double delta = w.norm();
-      if (!(delta > 0) || delta > 20 * cap) continue;
-      const Eigen::Vector3d n = w / delta;
-      const Eigen::Vector3d e_rho(std::cos(psi), std::sin(psi), 0);
-      const double tol = 1e-12;
-      // Both edges' normal cones (Gauss-map arcs) must contain n: the edges
-      // interlock and the contact is edge against edge.
-      if (n.z() < -tol || n.dot(e_rho) > tol) continue;
-      if (n.dot(f.a) < -tol || n.dot(f.RimRadial(phi)) > tol) continue;
-      ContactPoint c;
-      c.feature = ContactFeature::kEdgeEdge;
-      c.point = 0.5 * (P + Q);
-      c.normal = n;
-      c.depth = delta;
-      out.push_back(c);
-      accepted.push_back(phi);
+      if (std::abs(Rho(f.Rim(seed)) - R) <= 20 * cap) seeds.push_back(seed);
     }
+  } else if (p.z() + m < 0 && p.z() + m > -cap) {
+    auto drho2 = [&](double phi) {
+      const Eigen::Vector3d P = f.Rim(phi), Pd = f.RimD(phi);
+      return P.x() * Pd.x() + P.y() * Pd.y();
+    };
+    double rho_max = 0;
+    for (double phi : SignChanges(drho2, +1)) rho_max = std::max(rho_max, Rho(f.Rim(phi)));
+    if (rho_max - R > cap) {
+      auto rho2 = [&](double phi) { return f.Rim(phi).head<2>().squaredNorm() - R * R; };
+      for (int sgn : {+1, -1})
+        for (double phi : SignChanges(rho2, sgn)) seeds.push_back(phi);
+    }
+  }
+  std::vector<double> accepted;
+  for (double seed : seeds) {
+    const Eigen::Vector3d P0 = f.Rim(seed);
+    double phi = seed, psi = std::atan2(P0.y(), P0.x());
+    if (!CommonPerpendicular(f, R, &phi, &psi)) continue;
+    phi = WrapAngle(phi);
+    bool dup = false;
+    for (double q : accepted) {
+      const double dphi = std::abs(WrapAngle(phi - q + kPi) - kPi);
+      if (dphi < 1e-9) dup = true;
+    }
+    if (dup) continue;
+    const Eigen::Vector3d P = f.Rim(phi), Q = Edge(R, psi);
+    const Eigen::Vector3d w = Q - P;
+    const double delta = w.norm();
+    if (!(delta > 0) || delta > 20 * cap) continue;
+    const Eigen::Vector3d n = w / delta;
+    const Eigen::Vector3d e_rho(std::cos(psi), std::sin(psi), 0);
+    // Both edges' normal cones (Gauss-map arcs) must contain n: the edges
+    // interlock and the contact is edge against edge. A level rim crossing the
+    // edge gives n = +z exactly on the cones' boundary; the tolerance keeps
+    // round-off (|w| is um, so n carries ~1e-10) from deciding.
+    const double tol = 1e-6;
+    if (n.z() < -tol || n.dot(e_rho) > tol) continue;
+    if (n.dot(f.a) < -tol || n.dot(f.RimRadial(phi)) > tol) continue;
+    ContactPoint c;
+    c.feature = ContactFeature::kEdgeEdge;
+    c.point = 0.5 * (P + Q);
+    c.normal = n;
+    c.depth = delta;
+    out.push_back(c);
+    accepted.push_back(phi);
   }
   AddDeepPenetrationFallback(f, g, cap, &out);
   return out;

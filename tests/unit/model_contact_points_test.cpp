@@ -82,6 +82,42 @@ TEST(ContactPoints, NothingWhenApartOrCentredInTheBore) {
   EXPECT_TRUE(FindPegHoleContacts(g, prm, Rot(0, 0), Eigen::Vector3d(0.1, 0, 1e-6)).empty());
 }
 
+// A level peg standing across the mouth (it missed the hole): its bottom face
+// rests on the lune between the rim and the top edge, carried at the lune's
+// two tips (rim crossing the edge, normal +z), the rim's far point on the top
+// face and the edge point under the face, all as deep as the peg is pressed.
+TEST(ContactPoints, LevelPegAcrossTheMouthStandsOnTheLune) {
+  const PegHoleGeometry g;
+  const ContactParameters prm;
+  for (double x : {0.001, 0.02}) {
+    SCOPED_TRACE(x);
+    const auto cs = FindPegHoleContacts(g, prm, Rot(0, 0, 0.3), Eigen::Vector3d(x, 0, -1e-6));
+    ASSERT_EQ(cs.size(), 4u);
+    EXPECT_EQ(Count(cs, ContactFeature::kEdgeEdge), 2);
+    EXPECT_EQ(Count(cs, ContactFeature::kRimTopFace), 1);
+    EXPECT_EQ(Count(cs, ContactFeature::kEdgeBottomFace), 1);
+    double xmin = 1, xmax = -1, ymin = 1, ymax = -1;
+    for (const auto& c : cs) {
+      EXPECT_NEAR(c.depth, 1e-6, 1e-12);
+      EXPECT_NEAR(c.normal.z(), 1, 1e-9);
+      xmin = std::min(xmin, c.point.x());
+      xmax = std::max(xmax, c.point.x());
+      ymin = std::min(ymin, c.point.y());
+      ymax = std::max(ymax, c.point.y());
+    }
+    // 20 mm off: the supports surround the peg's centre. 1 mm off the lune is
+    // a thin crescent beside the centre, so a peg free to rotate tips in.
+    if (x > 0.01) {
+      EXPECT_LT(xmin, x);
+    } else {
+      EXPECT_GT(xmin, x);
+    }
+    EXPECT_GT(xmax, x);
+    EXPECT_LT(ymin, -0.03);
+    EXPECT_GT(ymax, 0.03);
+  }
+}
+
 // Sum of k delta^1.5 n over the contacts (the elastic part of the force).
 Eigen::Vector3d ElasticForce(const ContactParameters& prm, const std::vector<ContactPoint>& cs) {
   Eigen::Vector3d f = Eigen::Vector3d::Zero();

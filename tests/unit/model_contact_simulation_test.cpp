@@ -115,6 +115,20 @@ TEST(ContactSimulation, PenetrationUnderAssemblyLoads) {
   }
 }
 
+// A level peg 1 mm off the axis misses the hole and stands on the top face
+// across the mouth, on four supports, without sinking.
+TEST(ContactSimulation, LevelPegThatMissesStandsAcrossTheMouth) {
+  ContactCheckOptions o = Tilted(0, 0);
+  o.x = 1e-3;
+  o.push_force = 50;
+  const ContactCheckResult r = RunContactCheck(PegHoleGeometry(), ContactParameters(), o);
+  EXPECT_TRUE(r.at_rest) << r.message;
+  EXPECT_FALSE(r.dropped_in);
+  EXPECT_EQ(r.num_contacts, 4);
+  EXPECT_NEAR(r.z, -std::pow(50.0 / 4 / ContactParameters().stiffness, 2.0 / 3), 1e-9);
+  EXPECT_NEAR(r.x, 1e-3, 1e-9);
+}
+
 // Regularised friction has no true stiction: below mu_s N the peg creeps at
 // the speed v* where mu(v*) N equals the push (v* < v_t); above mu_s N it
 // accelerates at about (T - mu_d N)/m. The lateral push ramps up over 0.1 s
