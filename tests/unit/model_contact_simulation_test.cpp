@@ -166,6 +166,92 @@ TEST(ContactSimulation, StaticAndSlidingFrictionOnTheTopFace) {
   EXPECT_GT(above.y, 1e-3);
 }
 
+// Orientation servo for a free peg (stands in for the arm's wrist): torque
+// -K (rotation error) - D (omega - omega_d) towards Rx(theta_d(t)), theta_d a
+// minimum-jerk path (METHOD Eq. 13-14) from theta0 to 0 in T seconds.
+class TiltServo : public SimTK::Force::Custom::Implementation {
+ public:
+  TiltServo(const SimTK::MobilizedBody& b, double K, double D, double theta0, double T)
+      : b_(b), K_(K), D_(D), theta0_(theta0), T_(T) {}
+  double Target(double t, double* rate) const {
+    const double s = std::min(1.0, t / T_);
+    *rate = t < T_ ? -theta0_ * 30 * s * s * (1 - s) * (1 - s) / T_ : 0;
+    return theta0_ * (1 - s * s * s * (10 - 15 * s + 6 * s * s));
+  }
+  void calcForce(const SimTK::State& st, SimTK::Vector_<SimTK::SpatialVec>& bf,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    double rate = 0;
+    const SimTK::Rotation Rd(Target(st.getTime(), &rate), SimTK::XAxis);
+    const SimTK::Vec4 aa = (~Rd * b_.getBodyRotation(st)).convertRotationToAngleAxis();
+    const SimTK::Vec3 err = Rd * (aa[0] * SimTK::Vec3(aa[1], aa[2], aa[3]));
+    const SimTK::Vec3 w = b_.getBodyAngularVelocity(st) - SimTK::Vec3(rate, 0, 0);
+    bf[b_.getMobilizedBodyIndex()][0] += -K_ * err - D_ * w;
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  SimTK::MobilizedBody b_;
+  double K_, D_, theta0_, T_;
+};
+
+// ARIE stages 3-4 with a free peg (6 DoF): from the 17.3 deg three-point state,
+// pushed down with 20 N at its top, its tilt servoed to 0 along a 2 s
+// minimum-jerk path. It stays in the bowl, passes the mouth once the tilt has
+// fallen through theta* (5.1 deg) and slides into the bore.
+TEST(ContactSimulation, RotatingPegDropsInWhenTiltPassesCriticalTilt) {
+  using namespace SimTK;
+  const PegHoleGeometry g;
+  const ContactParameters prm;
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  const double m = 1.0, L = g.peg_length, r = g.peg_radius;
+  const Vec3 com(0, 0, L / 2);
+  Body::Rigid body(
+      MassProperties(m, com, m * UnitInertia::cylinderAlongZ(r, L / 2).shiftFromCentroid(-com)));
+  MobilizedBody::Free peg(matter.Ground(), Transform(), body, Transform());
+  PegHoleContact* contact = AddPegHoleContact(forces, peg, Transform(), Transform(), g, prm);
+  Force::ConstantForce(forces, peg, Vec3(0, 0, L), Vec3(0, 0, -20));
+  const double theta0 = 17.3 * kDeg, K = 50, I = m * (3 * r * r + L * L) / 12 + m * L * L / 4;
+  Force::Custom(forces, new TiltServo(peg, K, 2 * std::sqrt(K * I), theta0, 2.0));
+  system.realizeTopology();
+  State state = system.getDefaultState();
+  const ThreePointState s0 = AnalyticThreePointContact(g, theta0, 0);
+  peg.setQToFitTransform(state, Transform(Rotation(theta0, XAxis),
+                                          Vec3(s0.position[0], s0.position[1], s0.position[2] + 1e-5)));
+  CPodesIntegrator integ(system, CPodes::BDF, CPodes::Newton);
+  integ.setAccuracy(1e-4);
+  integ.setOrderLimit(2);
+  TimeStepper stepper(system, integ);
+  stepper.initialize(state);
+  double tilt_at_entry = -1, t_entry = -1;
+  for (int k = 1; k <= 200; ++k) {
+    stepper.stepTo(0.01 * k);
+    const State& st = integ.getState();
+    system.realize(st, Stage::Velocity);
+    const ContactReport rep = contact->Evaluate(st);
+    const double tilt = std::acos(std::cos(rep.pose.theta_x) * std::cos(rep.pose.theta_y));
+    // Above theta*, no deeper than the three-point state allows (z_c >= -3.34 mm).
+    if (tilt > g.critical_tilt() + 0.5 * kDeg) {
+      EXPECT_GT(rep.pose.z, -3.4e-3) << "t " << st.getTime() << " tilt " << tilt / kDeg;
+    }
+    const double rim_top = rep.pose.z + r * std::sin(tilt);
+    if (t_entry < 0 && rim_top < -0.5e-3) {
+      t_entry = st.getTime();
+      tilt_at_entry = tilt;
+    }
+    if (rep.pose.z < -0.03) break;  // 30 mm deep: inserted
+  }
+  ASSERT_GT(t_entry, 0) << "never passed the mouth";
+  RecordProperty("tilt_at_entry_deg", std::to_string(tilt_at_entry / kDeg));
+  RecordProperty("t_entry_s", std::to_string(t_entry));
+  EXPECT_LT(tilt_at_entry, g.critical_tilt());
+  EXPECT_GT(tilt_at_entry, g.critical_tilt() - 2.5 * kDeg);
+  const Vec3 p = peg.getBodyOriginLocation(integ.getState());
+  EXPECT_LT(p[2], -0.03);
+  EXPECT_LT(std::hypot(p[0], p[1]), g.clearance() + 1e-5);  // inside the bore
+}
+
 // The force element on a Free body whose frame is not the peg frame, with the
 // hole frame rotated and moved in Ground: pose, contacts and the applied
 // spatial force agree with the frame-free detection and force law.
