@@ -165,9 +165,28 @@ class Arm::LimitElement : public SimTK::Force::Custom::Implementation {
       mobility_forces[k] += tau;
     }
   }
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  // Elastic energy of the limit springs: ∫ K·stepUp(x/w)·x dx with x the excursion
+  // beyond the limit; with σ = x/w ≤ 1 it is K w² (2σ⁵ − 5σ⁶/2 + 6σ⁷/7), beyond
+  // the transition K w² (2 − 5/2 + 6/7) + K (x² − w²)/2.
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    if (!springs_) return 0;
+    const SimTK::Vector& q = s.getQ();
+    double e = 0;
+    for (int k = 0; k < kNumArmDofs; ++k) {
+      const CoordinateSpec& c = c_[k];
+      e += Spring(c.upper_stiffness, q[k] - c.upper_limit, c.transition);
+      e += Spring(c.lower_stiffness, c.lower_limit - q[k], c.transition);
+    }
+    return e;
+  }
 
  private:
+  static double Spring(double K, double x, double w) {
+    if (x <= 0) return 0;
+    const double sg = x / w;
+    if (sg <= 1) return K * w * w * std::pow(sg, 5) * (2.0 - 2.5 * sg + 6.0 / 7.0 * sg * sg);
+    return K * w * w * (2.0 - 2.5 + 6.0 / 7.0) + 0.5 * K * (x * x - w * w);
+  }
   std::array<CoordinateSpec, kNumArmDofs> c_;
   bool springs_, damping_;
 };

@@ -125,7 +125,8 @@ class Arm {
   // ------------------------------------------------------------ dynamics
   AccelerationMap ComputeAccelerationMap(const SimTK::State& s) const;
   Vector5d Accelerations(const SimTK::State& s) const;  // q̈ with all forces [rad/s²]
-  // Kinetic + gravitational potential energy [J] (limit springs excluded).
+  // Kinetic + potential energy [J]: gravity, joint-limit springs and the contact's
+  // elastic part (muscles, damping and friction are not conservative).
   double MechanicalEnergy(const SimTK::State& s) const;
 
   // ------------------------------------------------------------ peg kinematics

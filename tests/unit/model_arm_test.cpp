@@ -124,6 +124,7 @@ TEST(CoupledWrist, HAndHDotMatchFiniteDifferences) {
 }
 
 TEST(ArmDynamics, EnergyConservedWithMusclesOffAndNoContact) {
+  // Limit springs off too: the energy test with springs engaged is below.
   ArmOptions opt;
   opt.muscles = false;
   opt.joint_limits = false;
@@ -145,6 +146,28 @@ TEST(ArmDynamics, EnergyConservedWithMusclesOffAndNoContact) {
   // Kinetic energy is O(1 J); drift must be at integrator accuracy level.
   EXPECT_NEAR(e1, e0, 1e-6 * std::max(1.0, std::abs(e0))) << "E0 = " << e0 << " E1 = " << e1;
   EXPECT_GT((arm.q(sf) - arm.q(s)).norm(), 0.1);  // it really moved
+}
+
+TEST(ArmDynamics, EnergyConservedWithJointLimitSpringsEngaged) {
+  ArmOptions opt;
+  opt.muscles = false;
+  opt.joint_damping = false;
+  opt.contact = false;
+  const Arm arm(Spec(), opt);
+  SimTK::State s = arm.DefaultState();
+  Vector5d q, qd;
+  // Beyond the shoulder_rot (−10°) and deviation (20°) limits, moving further out.
+  q << 10 * kDeg, 60 * kDeg, 0, 22 * kDeg, 0;
+  qd << 2.0, 0.0, 0.5, 1.0, 0.0;
+  arm.SetQ(s, q);
+  arm.SetQDot(s, qd);
+  const double e0 = arm.MechanicalEnergy(s);
+  SimTK::RungeKuttaMersonIntegrator integ(arm.system());
+  integ.setAccuracy(1e-8);
+  SimTK::TimeStepper ts(arm.system(), integ);
+  ts.initialize(s);
+  ts.stepTo(0.2);
+  EXPECT_NEAR(arm.MechanicalEnergy(integ.getState()), e0, 1e-6 * std::max(1.0, std::abs(e0)));
 }
 
 TEST(ArmDynamics, AccelerationMapMatchesForwardDynamics) {
