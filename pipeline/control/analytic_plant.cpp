@@ -62,6 +62,7 @@ AnalyticPlant::AnalyticPlant(AnalyticPlantSpec spec) : spec_(std::move(spec)) {
   m_inv_ = spec_.mass_matrix.llt().solve(Eigen::MatrixXd::Identity(num_coordinates(), num_coordinates()));
   q_ = qdot_ = Eigen::VectorXd::Zero(num_coordinates());
   a_ = Eigen::VectorXd::Constant(num_muscles(), spec_.activation.minimum_activation);
+  tau_ = Eigen::VectorXd::Zero(num_coordinates());
 }
 
 std::vector<std::string> AnalyticPlant::coordinate_names() const {
@@ -81,7 +82,7 @@ std::vector<ActivationDynamics> AnalyticPlant::activation_dynamics() const {
 }
 
 void AnalyticPlant::Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                          const Eigen::VectorXd& activation) {
+                          const Eigen::VectorXd& activation, const Eigen::VectorXd& reserve_torque) {
   MSK_DEMAND(q.size() == num_coordinates() && qdot.size() == num_coordinates() &&
                  activation.size() == num_muscles(),
              "Reset: wrong sizes");
@@ -89,6 +90,7 @@ void AnalyticPlant::Reset(double t, const Eigen::VectorXd& q, const Eigen::Vecto
   q_ = q;
   qdot_ = qdot;
   a_ = activation.cwiseMax(spec_.activation.minimum_activation).cwiseMin(1.0);
+  tau_ = reserve_torque.size() ? reserve_torque : Eigen::VectorXd::Zero(num_coordinates());
 }
 
 Eigen::VectorXd AnalyticPlant::GravityTorque(const Eigen::VectorXd& q) const {
@@ -109,6 +111,23 @@ PlantLinearization AnalyticPlant::Linearize() const {
   l.force_offset = Eigen::VectorXd::Zero(num_muscles());
   l.force_slope = spec_.max_force;
   return l;
+}
+
+PlantLinearization AnalyticPlant::LinearizeAt(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const {
+  PlantLinearization l;
+  l.qddot_passive = m_inv_ * (GravityTorque(q) - spec_.damping.cwiseProduct(qdot));
+  l.qddot_per_force = m_inv_ * spec_.moment_arms.transpose();
+  l.qddot_per_reserve = m_inv_;
+  return l;
+}
+
+Eigen::VectorXd AnalyticPlant::PredictTendonForces(const Eigen::VectorXd& u, double horizon,
+                                                   const Eigen::VectorXd&, const Eigen::VectorXd&) const {
+  MSK_DEMAND(u.size() == num_muscles(), "PredictTendonForces: one excitation per muscle");
+  Eigen::VectorXd f(num_muscles());
+  for (int i = 0; i < num_muscles(); ++i)
+    f[i] = spec_.max_force[i] * ActivationAfterWindow(u[i], a_[i], horizon, spec_.activation).activation;
+  return f;
 }
 
 void AnalyticPlant::Advance(const Eigen::VectorXd& u, const Eigen::VectorXd& tau, double duration) {
@@ -138,6 +157,7 @@ void AnalyticPlant::Advance(const Eigen::VectorXd& u, const Eigen::VectorXd& tau
   q_ = q;
   qdot_ = v;
   a_ = act(duration);
+  tau_ = tau;
   t_ += duration;
 }
 

@@ -40,13 +40,19 @@ class AnalyticPlant : public CmcPlant {
   std::vector<std::string> muscle_names() const override;
   std::vector<ActivationDynamics> activation_dynamics() const override;
   void Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-             const Eigen::VectorXd& activation) override;
+             const Eigen::VectorXd& activation,
+             const Eigen::VectorXd& reserve_torque = Eigen::VectorXd()) override;
   double time() const override { return t_; }
   Eigen::VectorXd q() const override { return q_; }
   Eigen::VectorXd qdot() const override { return qdot_; }
   Eigen::VectorXd activation() const override { return a_; }
   Eigen::VectorXd tendon_force() const override { return spec_.max_force.cwiseProduct(a_); }
   PlantLinearization Linearize() const override;
+  PlantLinearization LinearizeAt(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const override;
+  // Rigid tendon: F0 ⊙ a(t+T; u), exactly.
+  Eigen::VectorXd PredictTendonForces(const Eigen::VectorXd& excitation, double horizon,
+                                      const Eigen::VectorXd& qddot_start,
+                                      const Eigen::VectorXd& qddot_end) const override;
   void Advance(const Eigen::VectorXd& excitation, const Eigen::VectorXd& reserve_torque,
                double duration) override;
 
@@ -60,7 +66,7 @@ class AnalyticPlant : public CmcPlant {
   AnalyticPlantSpec spec_;
   Eigen::MatrixXd m_inv_;
   double t_ = 0;
-  Eigen::VectorXd q_, qdot_, a_;
+  Eigen::VectorXd q_, qdot_, a_, tau_;  // tau_: reserves acting now (Reset / last Advance)
 };
 
 }  // namespace msk

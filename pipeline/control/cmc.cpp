@@ -68,6 +68,35 @@ StaticOptimizationProblem MakeProblem(const PlantLinearization& lin, const Eigen
   return p;
 }
 
+// The secant force model F(t+T) ≈ offset + slope·a⁺ through two window-integrated
+// predictions (header, ForceModel::kWindowIntegrated); overwrites lin's force terms.
+void FitWindowForceModel(const CmcPlant& plant, const Eigen::VectorXd& activation,
+                         const Eigen::VectorXd& previous_u, const CmcOptions& o,
+                         const std::vector<ActivationDynamics>& dynamics, const Eigen::VectorXd& qddot_now,
+                         const Eigen::VectorXd& qddot_target, PlantLinearization* lin) {
+  const int nm = static_cast<int>(activation.size());
+  const double lo = o.optimizer.excitation_min, hi = o.optimizer.excitation_max, T = o.window;
+  Eigen::VectorXd u1(nm), u2(nm), a1(nm), a2(nm);
+  for (int i = 0; i < nm; ++i) {
+    u1[i] = std::clamp(activation[i], lo, hi);
+    u2[i] = std::clamp(previous_u[i], lo, hi);
+    a1[i] = ActivationAfterWindow(u1[i], activation[i], T, dynamics[i]).activation;
+    a2[i] = ActivationAfterWindow(u2[i], activation[i], T, dynamics[i]).activation;
+    if (std::abs(a2[i] - a1[i]) < 1e-3) {  // too close for a secant: step 0.05 inwards
+      u2[i] = u1[i] + (u1[i] + 0.05 <= hi ? 0.05 : -0.05);
+      a2[i] = ActivationAfterWindow(u2[i], activation[i], T, dynamics[i]).activation;
+    }
+  }
+  const Eigen::VectorXd f1 = plant.PredictTendonForces(u1, T, qddot_now, qddot_target);
+  const Eigen::VectorXd f2 = plant.PredictTendonForces(u2, T, qddot_now, qddot_target);
+  for (int i = 0; i < nm; ++i) {
+    // Tendon force cannot fall with activation; a negative secant is round-off: use 0.
+    const double slope = std::max(0.0, (f2[i] - f1[i]) / (a2[i] - a1[i]));
+    lin->force_slope[i] = slope;
+    lin->force_offset[i] = f1[i] - slope * a1[i];
+  }
+}
+
 }  // namespace
 
 void CmcOptions::validate() const {
@@ -96,6 +125,7 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
   // ---- initial state: steady-state static optimisation at q̈_d(0), fibers in equilibrium.
   const Eigen::VectorXd q0 = movement.q.row(0).transpose(), qd0 = movement.qdot.row(0).transpose();
   Eigen::VectorXd a = Eigen::VectorXd::Constant(nm, options.optimizer.excitation_min);
+  Eigen::VectorXd reserve_prev = Eigen::VectorXd::Zero(nq);  // reserves acting now
   for (int it = 0; it < options.initial_iterations; ++it) {
     plant.Reset(0.0, q0, qd0, a);
     const PlantLinearization lin = plant.Linearize();
@@ -104,8 +134,10 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
                     dynamics, options.reserve_optimal_torque),
         a, options.optimizer);
     a = so.excitation;  // steady state: a = u
+    reserve_prev = so.reserve_torque;
   }
-  plant.Reset(0.0, q0, qd0, a);
+  // The steady-state solution holds q̈ = q̈_d(0) with its reserves: they act from t = 0.
+  plant.Reset(0.0, q0, qd0, a, reserve_prev);
 
   CmcResult r;
   r.coordinate_names = names;
@@ -114,6 +146,7 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
   r.excitation.resize(nm, n);
   r.activation.resize(nm, n);
   r.muscle_force.resize(nm, n);
+  r.predicted_force.resize(nm, n);
   r.q.resize(n, nq);
   r.qdot.resize(n, nq);
   r.q_desired = movement.q;
@@ -125,7 +158,8 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
   r.kkt_residual.resize(n);
   CmcSummary& s = r.summary;
 
-  Eigen::VectorXd warm = a;  // the optimised variable (a⁺ or u) of the previous window
+  Eigen::VectorXd warm = a;    // the optimised variable (a⁺ or u) of the previous window
+  Eigen::VectorXd warm_u = a;  // the previous window's excitations
   for (int k = 0; k < n; ++k) {
     const double t = k * h;
     const Eigen::VectorXd q = plant.q(), qdot = plant.qdot(), act = plant.activation();
@@ -133,14 +167,40 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
     if (!q.allFinite() || !qdot.allFinite() || !act.allFinite())
       throw NumericalError("CMC: the plant state is not finite at sample " + std::to_string(k) +
                            " (t = " + Num(t) + " s)");
-    const PlantLinearization lin = plant.Linearize();
+    const PlantLinearization now = plant.Linearize();
     const Eigen::VectorXd target =
         DesiredAccelerationAt(movement, t + options.window) +
         options.kv * (movement.qdot.row(k).transpose() - qdot) +
         options.kp * (movement.q.row(k).transpose() - q);
-    const StaticOptimizationResult so = SolveStaticOptimization(
-        MakeProblem(lin, target, act, options.window, dynamics, options.reserve_optimal_torque),
-        warm, options.optimizer);
+    // q̈(t) with the forces and reserves acting now.
+    const Eigen::VectorXd qddot_now =
+        now.qddot_passive + now.qddot_per_force * force + now.qddot_per_reserve * reserve_prev;
+    PlantLinearization lin = now;
+    if (options.state_prediction) {
+      // The state at t+T if the acceleration ramps from q̈(t) to the target (header).
+      const double T = options.window;
+      const Eigen::VectorXd q_end = q + T * qdot + T * T * (qddot_now / 3 + target / 6);
+      const Eigen::VectorXd qdot_end = qdot + 0.5 * T * (qddot_now + target);
+      const PlantLinearization end = plant.LinearizeAt(q_end, qdot_end);
+      lin.qddot_passive = end.qddot_passive;
+      lin.qddot_per_force = end.qddot_per_force;
+      lin.qddot_per_reserve = end.qddot_per_reserve;
+    }
+    if (options.force_model == ForceModel::kWindowIntegrated)
+      FitWindowForceModel(plant, act, warm_u, options, dynamics, qddot_now, target, &lin);
+    StaticOptimizationResult so = SolveStaticOptimization(
+        MakeProblem(lin, target, act, options.window, dynamics, options.reserve_optimal_torque), warm,
+        options.optimizer);
+    int iterations = so.iterations;
+    for (int r = 0; r < options.force_refits && options.force_model == ForceModel::kWindowIntegrated; ++r) {
+      // Refit the secant through the solution just found and solve again.
+      FitWindowForceModel(plant, act, so.excitation, options, dynamics, qddot_now, target, &lin);
+      so = SolveStaticOptimization(
+          MakeProblem(lin, target, act, options.window, dynamics, options.reserve_optimal_torque),
+          StaticOptimizationVariable(so, options.optimizer), options.optimizer);
+      iterations += so.iterations;
+    }
+    so.iterations = iterations;
     for (int i = 0; i < nq; ++i) {
       if (std::abs(so.reserve_torque[i]) > options.max_reserve_torque)
         throw NumericalError("CMC: infeasible window at sample " + std::to_string(k) + " (t = " + Num(t) +
@@ -151,12 +211,13 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
     }
     // Muscle generalised forces B_r⁻¹·B_m·F at this state.
     const Eigen::VectorXd muscle_torque =
-        lin.qddot_per_reserve.partialPivLu().solve(lin.qddot_per_force * force);
+        now.qddot_per_reserve.partialPivLu().solve(now.qddot_per_force * force);
 
     r.t[k] = t;
     r.excitation.col(k) = so.excitation;
     r.activation.col(k) = act;
     r.muscle_force.col(k) = force;
+    r.predicted_force.col(k) = so.predicted_force;
     r.q.row(k) = q.transpose();
     r.qdot.row(k) = qdot.transpose();
     r.tracking_error.row(k) = movement.q.row(k) - q.transpose();
@@ -172,6 +233,8 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
 
     if (k + 1 < n) plant.Advance(so.excitation, so.reserve_torque, h);
     warm = StaticOptimizationVariable(so, options.optimizer);
+    warm_u = so.excitation;
+    reserve_prev = so.reserve_torque;
     if (progress) progress(k + 1, n);
   }
 
@@ -185,6 +248,12 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
   s.min_excitation = r.excitation.minCoeff();
   s.max_excitation = r.excitation.maxCoeff();
   s.duration_s = (n - 1) * h;
+  if (std::abs(options.window - h) <= 1e-12 * h) {
+    const Eigen::MatrixXd e = r.predicted_force.leftCols(n - 1) - r.muscle_force.rightCols(n - 1);
+    s.force_prediction_rms = std::sqrt(e.squaredNorm() / e.size());
+  } else {
+    s.force_prediction_rms = std::numeric_limits<double>::quiet_NaN();
+  }
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

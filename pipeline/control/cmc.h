@@ -6,10 +6,28 @@
 //       q̈*(t_k+T) = q̈_d(t_k+T) + K_v[q̇_d(t_k) − q̇(t_k)] + K_p[q_d(t_k) − q(t_k)]
 //     (q̈_d between samples linearly interpolated, held at its last value past the end);
 //  2. static optimisation (Eq. 16–17, static_optimization.h): u ∈ [0.02, 1]^n_m and reserve
-//     controls x minimising Σu² + Σx² such that the accelerations predicted at t_k + T equal
-//     q̈*, where the plant's affine map q̈ = q̈₀ + B_m F + B_r T_o x is taken at t_k and the
-//     tendon forces F = F_offset + F_slope ⊙ a(t_k+T; u) use the activation reached after
-//     holding u for T (activation_window.h). Warm-started from the previous sample's u;
+//     controls x minimising Σa(t_k+T)² + Σx² (or Σu² + Σx², MuscleCost) such that the
+//     accelerations at t_k + T equal q̈*:
+//       q̈(t_k+T) = q̈₀ + B_m·F(t_k+T) + B_r·T_o·x,   F(t_k+T) = F_offset + F_slope ⊙ a⁺,
+//     a⁺ = a(t_k+T; u) the activation reached after holding u for T (activation_window.h).
+//     The terms are predicted at the end of the window assuming the target is met, i.e. that
+//     the accelerations ramp linearly from q̈(t_k) to q̈* over the window:
+//       state (state_prediction, default on): q̈₀, B_m, B_r from the plant at
+//         q(T) = q + Tq̇ + T²(q̈(t_k)/3 + q̈*/6),  q̇(T) = q̇ + (T/2)(q̈(t_k) + q̈*)
+//         (CmcPlant::LinearizeAt; so joint damping, gravity and moment-arm changes over
+//         the window are in the map); off: the map at t_k;
+//       forces (ForceModel):
+//         kWindowIntegrated (default): the secant through two predictions of F(t_k+T) by
+//           the plant, each muscle's own states (activation, fiber length) integrated over
+//           the window along the same kinematics (CmcPlant::PredictTendonForces), at
+//           u¹ = a(t_k) (hold) and u² = the previous window's excitation (or u¹ ± 0.05 when
+//           they coincide): this captures the lag of the tendon force behind activation;
+//         kFrozen: F_offset + F_slope·a⁺ at the frozen fiber state of t_k
+//           (thelen_muscle.h ActuationAtState), the classic static-optimisation model.
+//     On the arm's wrist (tiny inertia, forces balancing gravity) the frozen current-state
+//     model misses q̈(t+T) by ~4 rad/s² RMS and tracks deviation to 2.2° RMS; the predicted
+//     model to 0.6 rad/s² and 0.21° (docs/cmc.md has the table). Warm-started from the
+//     previous sample's solution;
 //  3. the plant is integrated forward over [t_k, t_k+h] with u and the reserve torques
 //     T_o·x held (zero-order hold), the real model with all its states.
 // With h = T this is OpenSim's CMC step; with h < T it is the receding-horizon form (the
@@ -48,13 +66,18 @@ struct JointTrajectory {
   int num_samples() const { return static_cast<int>(q.rows()); }
 };
 
+enum class ForceModel { kWindowIntegrated, kFrozen };
+
 struct CmcOptions {
   double window = 0.010;                // look-ahead T [s] (OpenSim default)
+  ForceModel force_model = ForceModel::kWindowIntegrated;
   double kp = 100.0;                    // K_p [1/s²]
   double kv = 20.0;                     // K_v [1/s] (2√K_p: critically damped)
-  double reserve_optimal_torque = 0.1;  // T_o [N·m], every DoF
+  double reserve_optimal_torque = 0.05; // T_o [N·m], every DoF (docs/cmc.md: 1.0 fails the reserve criterion)
   double max_reserve_torque = 10.0;     // |T_o·x| above this in any window → NumericalError [N·m]
   int initial_iterations = 4;           // steady-state SO ↔ fiber equilibrium passes at t = 0
+  bool state_prediction = true;         // map at the predicted state at t+T (above)
+  int force_refits = 1;                 // re-fit the secant through the solution and re-solve
   StaticOptimizationOptions optimizer;  // bounds [0.02, 1] and Ceres tolerances
   // Throws InputError naming the field.
   void validate() const;
@@ -72,6 +95,9 @@ struct CmcSummary {
   int max_window_iterations = 0;
   int nonconverged_windows = 0;        // optimiser did not reach its KKT tolerance
   double worst_kkt_residual = 0;
+  // When h = T: RMS over samples and muscles of (predicted F(t_k+T) − simulated F(t_{k+1})) [N],
+  // and the same relative to each muscle's F0-free scale (RMS of the simulated forces); else NaN.
+  double force_prediction_rms = 0;
   double duration_s = 0;               // simulated movement time
   double wall_time_s = 0;
 };
@@ -82,6 +108,7 @@ struct CmcResult {
   Eigen::MatrixXd excitation;           // U [n_m × n]
   Eigen::MatrixXd activation;           // A [n_m × n]
   Eigen::MatrixXd muscle_force;         // tendon forces [n_m × n] N
+  Eigen::MatrixXd predicted_force;      // tendon forces the optimiser predicted for t_k + T [n_m × n] N
   Eigen::MatrixXd q;                    // achieved [n × n_q] rad
   Eigen::MatrixXd qdot;                 // achieved [n × n_q] rad/s
   Eigen::MatrixXd q_desired;            // q_d [n × n_q] rad

@@ -41,10 +41,12 @@ class CmcPlant {
   // Eq. 1–2 parameters of every muscle (used to predict a(t+T) from u).
   virtual std::vector<ActivationDynamics> activation_dynamics() const = 0;
 
-  // Sets time t [s], q, q̇ and activations a, excitations u = a, reserves 0, and puts every
-  // fiber in equilibrium. Throws NumericalError if the equilibrium cannot be found.
+  // Sets time t [s], q, q̇ and activations a, excitations u = a, reserve torques τ_res
+  // [n_q] (empty = 0), and puts every fiber in equilibrium. Throws NumericalError if the
+  // equilibrium cannot be found.
   virtual void Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                     const Eigen::VectorXd& activation) = 0;
+                     const Eigen::VectorXd& activation,
+                     const Eigen::VectorXd& reserve_torque = Eigen::VectorXd()) = 0;
 
   virtual double time() const = 0;
   virtual Eigen::VectorXd q() const = 0;
@@ -53,6 +55,23 @@ class CmcPlant {
   virtual Eigen::VectorXd tendon_force() const = 0;  // F [n_m] N
 
   virtual PlantLinearization Linearize() const = 0;
+
+  // q̈₀, B_m and B_r (the force terms are left empty) at positions q and speeds q̇ other than
+  // the current ones, muscle states unchanged: CMC evaluates the map at its prediction of the
+  // state at t+T.
+  virtual PlantLinearization LinearizeAt(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const = 0;
+
+  // Tendon forces [n_m] N at t + T if the excitations u [n_m] were held over [t, t+T] from
+  // the current state, each muscle's own states (activation, fiber length) integrated over
+  // the window with the skeleton moving on at its current speeds (musculotendon lengths
+  // extrapolated linearly). Muscles are independent, so one call predicts all of them.
+  // CMC fits its window's affine force model through two such predictions (cmc.h).
+  // `qddot_start`, `qddot_end` [n_q]: the joint accelerations assumed at t and t+T (ramped
+  // linearly in between), so l_mt(s) = l_mt + l̇_mt·s − R·[q̈₀s²/2 + (q̈_T − q̈₀)s³/(6T)].
+  virtual Eigen::VectorXd PredictTendonForces(const Eigen::VectorXd& excitation, double horizon,
+                                              const Eigen::VectorXd& qddot_start,
+                                              const Eigen::VectorXd& qddot_end) const = 0;
+
 
   // Holds u [n_m] and τ_res [n_q] over [t, t + duration] and integrates the plant
   // (duration > 0 s). Throws NumericalError if the integration fails.

@@ -207,7 +207,13 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
   so.function_tolerance = options.function_tolerance;
-  so.gradient_tolerance = options.gradient_tolerance;
+  // Tolerances relative to the problem's gradient scale 1 + |C|(|d| + |C|): with small T_o
+  // the reserve residuals and C are large and an absolute 1e-12 is below round-off (Ceres
+  // then ends in "invalid steps").
+  const double c_max = e.C.cwiseAbs().maxCoeff();
+  const double gradient_scale = 1 + c_max * (e.d.cwiseAbs().maxCoeff() + c_max);
+  const double gradient_tolerance = options.gradient_tolerance * gradient_scale;
+  so.gradient_tolerance = gradient_tolerance;
   so.parameter_tolerance = options.parameter_tolerance;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
@@ -272,7 +278,7 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
       const double wrong = state[i] == -1 ? -g[i] : state[i] == +1 ? g[i] : 0.0;
       if (wrong > worst) { worst = wrong; release = i; }
     }
-    if (release >= 0 && worst > options.gradient_tolerance) {
+    if (release >= 0 && worst > gradient_tolerance) {
       state[release] = 0;
       continue;
     }
@@ -299,6 +305,7 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   r.predicted_force = problem.force_offset + problem.force_slope.cwiseProduct(r.predicted_activation);
   r.cost = v.squaredNorm() + r.reserve_control.squaredNorm();
   r.kkt_residual = KktResidual(e, v);
+  r.gradient_scale = gradient_scale;
   const Eigen::VectorXd qddot = problem.qddot_passive + problem.qddot_per_force * r.predicted_force +
                                 e.reserve * r.reserve_control;
   r.constraint_residual = (qddot - problem.qddot_target).cwiseAbs().maxCoeff();

@@ -36,7 +36,8 @@
 // stop short of the optimum when bounds are active (projected gradient 1.7e-2 on a planted
 // problem), so bounds are handled by the outer loop: step towards the subproblem minimiser up
 // to the first blocking bound, or release the bound with the most negative multiplier, until
-// the KKT conditions hold (projected gradient ≤ gradient_tolerance, `kkt_residual`). The warm
+// the KKT conditions hold (projected gradient ≤ gradient_tolerance × gradient_scale,
+// `kkt_residual`). The warm
 // start's bounded variables seed the active set. For kActivation every subproblem is linear
 // (one Gauss–Newton step).
 // T = +∞ gives the steady-state problem a⁺ = u (used for the initial state).
@@ -80,7 +81,7 @@ struct StaticOptimizationOptions {
   double excitation_max = 1.0;       // u_max [-]
   int max_iterations = 100;          // Ceres LM iterations per subproblem
   double function_tolerance = 1e-16; // Ceres relative cost change
-  double gradient_tolerance = 1e-12; // Ceres projected-gradient max-norm
+  double gradient_tolerance = 1e-12; // KKT tolerance, relative to StaticOptimizationResult::gradient_scale
   double parameter_tolerance = 1e-14;
   // Throws InputError naming the field (0 ≤ u_min < u_max ≤ 1, tolerances > 0, …).
   void validate() const;
@@ -94,6 +95,7 @@ struct StaticOptimizationResult {
   Eigen::VectorXd predicted_force;        // F(a(t+T)) [n_m] N
   double cost = 0;                        // Σc² + Σx² (c = a⁺ or u, see MuscleCost)
   double kkt_residual = 0;                // ‖projected gradient of ½cost‖∞ at the solution
+  double gradient_scale = 1;              // 1 + |C|(|d| + |C|): tolerances are relative to it
   double constraint_residual = 0;         // ‖q̈(u, x) − q̈*‖∞ [rad/s²] (round-off)
   int iterations = 0;                     // Ceres LM iterations, summed over subproblems
   int subproblems = 0;                    // active-set subproblems solved
