@@ -99,8 +99,9 @@ struct NnmfOptions {
   // (an m×l problem, nearly free). More sweeps → fewer passes over A.
   int hals_h_sweeps = 2;
   int hals_w_sweeps = 8;
-  // Unconstrained solver: extrapolate W between passes (Ang & Gillis 2019);
-  // safeguarded, so f still never increases.
+  // Unconstrained HALS: extrapolate W and the start of H between passes
+  // (Ang & Gillis 2019); safeguarded, so f still never increases. Ignored by
+  // the multiplicative rule (clipped extrapolation creates zeros it cannot leave).
   bool extrapolate = true;
   // Keep the objective of every iteration of the best restart.
   bool record_history = true;

@@ -406,7 +406,10 @@ class Run {
     MatrixXd Wn(m_, l_), Wy(m_, l_), Wn_prev(m_, l_), Ht_prev;
     VectorXd prev_scale = scale_;
     bool have_prev = false;
-    double beta = o_.extrapolate ? kBetaInitial : 0.0, beta_cap = 1.0;
+    // Not for the multiplicative rule: clipping the extrapolated point at 0
+    // creates exact zeros, which multiplicative updates can never leave.
+    const bool extrapolate = o_.extrapolate && kernel_ == HKernel::kHals;
+    double beta = extrapolate ? kBetaInitial : 0.0, beta_cap = 1.0;
     bool done = false;
     while (!done && it_ < o_.max_iterations) {
       ++it_;
@@ -429,7 +432,7 @@ class Run {
       if (fn <= f_) {
         // Rotate the H buffers: previous ← current ← new (the old previous
         // buffer becomes the next output).
-        if (o_.extrapolate) {
+        if (extrapolate) {
           Ht_prev.swap(Ht_);
           prev_scale = scale_;
           Ht_.swap(Htbuf_);
@@ -517,7 +520,8 @@ std::string AlgorithmName(const NnmfOptions& o) {
     return o.h_update == NnmfHUpdate::kHals ? "hoyer-pg+hals" : "hoyer-pg+mu";
   }
   const std::string base = o.unconstrained_solver == NnmfUnconstrainedSolver::kHals ? "hals" : "mu";
-  return o.extrapolate ? base + "+extrapolation" : base;
+  const bool extrapolated = o.extrapolate && o.unconstrained_solver == NnmfUnconstrainedSolver::kHals;
+  return extrapolated ? base + "+extrapolation" : base;
 }
 
 RunOutput RunOnce(const MatrixXd& A, double a2, const NnmfOptions& o, uint64_t seed,
