@@ -2,7 +2,7 @@
 """Derive datasets/models/arm16.json from the reference OpenSim data.
 
     /usr/bin/python3 datasets/models/derive_arm16.py \
-        [--reference /work/shared/reference/mobl_arms_16muscle_subset.json] \
+        [--reference datasets/reference/mobl_arms_16muscle_subset.json] \
         [--out datasets/models/arm16.json]
 
 Pure Python (no numpy) so it runs on a bare Debian python3. Every
@@ -33,7 +33,8 @@ import os
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
-DEFAULT_REF = "/work/shared/reference/mobl_arms_16muscle_subset.json"
+# The repository's copy of the reference (identical to shared/reference/...).
+DEFAULT_REF = os.path.join(REPO, "datasets", "reference", "mobl_arms_16muscle_subset.json")
 
 # ----------------------------------------------------------------- choices
 LOCKED = {"r_z": 0.17453293, "elv_angle": 0.0, "shoulder_elv": 0.52359878}
