@@ -29,7 +29,7 @@ struct ContactCheckOptions {
   double lateral_ramp_time = 0.1; // the lateral force rises linearly from 0 over this time [s]
   double gravity = 0.0;         // gravitational acceleration along -z_H [m/s^2]
   double accuracy = 1e-4;       // CPodes relative accuracy
-  int bdf_order_limit = 2;      // CPodes BDF order limit (1..5; see docs/contact.md §5)
+  int bdf_order_limit = 2;      // CPodes BDF order limit (1..5; see docs/contact.md §4)
   double max_time = 3.0;        // give up after this simulated time [s]
   double rest_velocity = 1e-6;  // |v| below this ...            [m/s]
   double rest_duration = 0.02;  // ... for this long, in contact, is "at rest" [s]
