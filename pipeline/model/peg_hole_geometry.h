@@ -89,8 +89,9 @@ PegPose PoseFromRotation(const Eigen::Matrix3d& R_HP, const Eigen::Vector3d& p_H
 // With tilt theta and A = r/cos(theta) - R:
 //   z_c = (cos(theta)/sin(theta)) [A - sqrt(A^2 cos^2(theta) + (R^2 - r^2) sin^2(theta))]
 //   x_c = A - z_c tan(theta)
-// Meaning (derived in docs/contact.md §2): z_c (< 0) is the height of the
-// bottom-face centre above the top surface, and x_c (> 0) is the horizontal
+// Meaning (derived in docs/contact.md §2): z_c is the height of the
+// bottom-face centre above the top surface (< 0 below 23.87 deg tilt, > 0
+// above), and x_c (> 0) is the horizontal
 // distance of the bottom-face centre from the hole axis, measured AGAINST the
 // lean direction h of the peg axis (h = horizontal part of a, normalised; the
 // peg's lowest rim point lies on the +h side). So the settled centre is
