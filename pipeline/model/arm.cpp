@@ -428,7 +428,13 @@ std::array<Arm::FrameVelocity, kNumModelFrames> Arm::Velocities(const SimTK::Sta
   return V;
 }
 
-void Arm::ApplyPointForce(const SimTK::State& s, const FramePoses& X, ModelFrame frame, const Vec3& p_G,
+Arm::ProximalRowRates Arm::ProximalRowRatesAt(const SimTK::State& s, const FramePoses& X) const {
+  const SimTK::Vector& q = s.getQ();
+  const auto k = wrist_->Evaluate(q[3], q[4]);
+  return {X[3].R() * k.w_dev, X[3].R() * k.w_flex};
+}
+
+void Arm::ApplyPointForce(const FramePoses& X, const ProximalRowRates& rates, ModelFrame frame, const Vec3& p_G,
                           const Vec3& f_G, SimTK::Vector_<SpatialVec>& body_forces,
                           SimTK::Vector& mobility_forces) const {
   const int f = static_cast<int>(frame);
@@ -439,17 +445,20 @@ void Arm::ApplyPointForce(const SimTK::State& s, const FramePoses& X, ModelFrame
   if (frame == ModelFrame::kProximalRow) {
     // The proximal row also turns relative to the radius with (ḋ, ḟ):
     // v_p = v_radius(p) + (w_dev ḋ + w_flex ḟ) × (p − c).
-    const SimTK::Vector& q = s.getQ();
-    const auto k = wrist_->Evaluate(q[3], q[4]);
-    const Rotation& R_GR = X[3].R();
     const Vec3 r = p_G - X[4].p();
-    mobility_forces[3] += ~((R_GR * k.w_dev) % r) * f_G;
-    mobility_forces[4] += ~((R_GR * k.w_flex) % r) * f_G;
+    mobility_forces[3] += ~(rates.w_dev % r) * f_G;
+    mobility_forces[4] += ~(rates.w_flex % r) * f_G;
   }
 }
 
 void Arm::ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeometry& g, double T,
                        SimTK::Vector_<SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const {
+  ProximalRowRates rates;
+  for (const PathNode& n : g.nodes)
+    if (n.frame == ModelFrame::kProximalRow) {
+      rates = ProximalRowRatesAt(s, X);
+      break;
+    }
   for (size_t i = 0; i + 1 < g.nodes.size(); ++i) {
     if (!g.straight[i]) continue;
     const PathNode& a = g.nodes[i];
@@ -458,8 +467,8 @@ void Arm::ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeo
     const double len = d.norm();
     if (len < 1e-12) continue;
     const Vec3 f = (T / len) * d;  // pulls a towards b
-    ApplyPointForce(s, X, a.frame, a.p_G, f, body_forces, mobility_forces);
-    ApplyPointForce(s, X, b.frame, b.p_G, -f, body_forces, mobility_forces);
+    ApplyPointForce(X, rates, a.frame, a.p_G, f, body_forces, mobility_forces);
+    ApplyPointForce(X, rates, b.frame, b.p_G, -f, body_forces, mobility_forces);
   }
 }
 

@@ -149,8 +149,12 @@ class Arm {
   FramePoses Poses(const SimTK::State& s) const;  // needs Position stage
   struct FrameVelocity { SimTK::Vec3 w, v_origin; };  // in ground
   std::array<FrameVelocity, kNumModelFrames> Velocities(const SimTK::State& s) const;
+  // Angular velocity of the proximal row relative to the radius per unit ḋ and
+  // ḟ, in ground (needed to load points fixed to the proximal row).
+  struct ProximalRowRates { SimTK::Vec3 w_dev, w_flex; };
+  ProximalRowRates ProximalRowRatesAt(const SimTK::State& s, const FramePoses& X) const;
   // Adds a force f_G at point p_G fixed in `frame` to body/mobility forces.
-  void ApplyPointForce(const SimTK::State& s, const FramePoses& X, ModelFrame frame, const SimTK::Vec3& p_G,
+  void ApplyPointForce(const FramePoses& X, const ProximalRowRates& rates, ModelFrame frame, const SimTK::Vec3& p_G,
                        const SimTK::Vec3& f_G, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                        SimTK::Vector& mobility_forces) const;
   // Applies tension T [N] along a path geometry.

@@ -111,6 +111,7 @@ PathGeometry MusclePath::Evaluate(const FramePoses& X) const {
   PathGeometry g;
   g.wrap_angle.assign(num_wraps_, 0.0);
   g.nodes.reserve(points_.size() + 2 * num_wraps_);
+  g.straight.reserve(points_.size() + 2 * num_wraps_);
   const auto at = [&](size_t i) { return X[static_cast<int>(points_[i].frame)] * points_[i].location; };
   SimTK::Vec3 prev = at(0);
   g.nodes.push_back({points_[0].frame, prev});
