@@ -60,6 +60,31 @@ TEST(ArmMomentArms, VirtualWorkEqualsMinusPathLengthGradient) {
   }
 }
 
+TEST(ArmMomentArms, LengtheningSpeedIsMinusMomentArmsTimesQDot) {
+  // l̇ = Σ_straight u·(v_b − v_a) with tangent points as material points
+  // (envelope theorem) must equal −R·q̇, and the FD derivative of l along q̇.
+  const Arm& arm = DefaultArm();
+  SimTK::State s = arm.DefaultState();
+  Vector5d qd;
+  qd << 0.7, -1.1, 0.9, 0.4, -1.3;
+  for (const Vector5d& q : TestPoses()) {
+    arm.SetQ(s, q);
+    arm.SetQDot(s, qd);
+    const Eigen::VectorXd v = arm.MuscleTendonSpeeds(s);
+    const Eigen::VectorXd expected = -arm.MomentArms(s) * qd;
+    const double h = 1e-6;
+    arm.SetQ(s, q + h * qd);
+    const Eigen::VectorXd lp = arm.MuscleTendonLengths(s);
+    arm.SetQ(s, q - h * qd);
+    const Eigen::VectorXd lm = arm.MuscleTendonLengths(s);
+    const Eigen::VectorXd fd = (lp - lm) / (2 * h);
+    for (int i = 0; i < arm.num_muscles(); ++i) {
+      EXPECT_NEAR(v[i], expected[i], 1e-9) << arm.muscle_names()[i];
+      EXPECT_NEAR(v[i], fd[i], 1e-6) << arm.muscle_names()[i];
+    }
+  }
+}
+
 TEST(ArmMomentArms, AntagonistsHaveOppositeSigns) {
   const Arm& arm = DefaultArm();
   SimTK::State s = arm.DefaultState();
