@@ -69,8 +69,8 @@ $(OUT)/movements.h5: $(BIN)/msk-movements $(MODEL) $(OUT)/.config/movements.json
 $(OUT)/activations.h5: $(BIN)/msk-cmc $(MODEL) $(OUT)/.config/cmc.json $(OUT)/movements.h5
 	$(BIN)/msk-cmc $(STAGE_ARGS) --in $(OUT)/movements.h5 --out $@
 
-$(OUT)/synergies.h5: $(BIN)/msk-synergies $(OUT)/.config/synergies.json $(OUT)/activations.h5
-	$(BIN)/msk-synergies $(STAGE_ARGS) --in $(OUT)/activations.h5 --out $@
+$(OUT)/synergies.h5: $(BIN)/msk-synergies $(OUT)/.config/synergies.json $(OUT)/activations.h5 $(OUT)/movements.h5
+	$(BIN)/msk-synergies $(STAGE_ARGS) --in $(OUT)/activations.h5 $(OUT)/movements.h5 --out $@
 
 CONDITIONS := $(shell $(PY) -c 'import json,sys; print(" ".join(json.load(open(sys.argv[1]))["conditions"]))' $(EXPERIMENT) 2>/dev/null)
 TRIALS     := $(CONDITIONS:%=$(OUT)/trials/%.h5)

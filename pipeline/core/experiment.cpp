@@ -129,7 +129,7 @@ const std::vector<std::string>& ExperimentSectionsOf(const std::string& stage) {
   static const std::map<std::string, std::vector<std::string>> table = {
       {"msk-movements", {"/controller", "/initial_state", "/task", "/movements"}},
       {"msk-cmc", {"/controller", "/cmc"}},
-      {"msk-synergies", {"/synergies"}},
+      {"msk-synergies", {"/synergies", "/seed"}},
       {"msk-trials", {"/controller", "/initial_state", "/task", "/excitation_limits", "/feedback", "/gains",
                       "/insert", "/ilc", "/dysfunction_sets", "/conditions", "/seed"}},
       {"msk-report", {"/name", "/description", "/conditions", "/task", "/ilc"}},

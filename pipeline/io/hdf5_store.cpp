@@ -193,6 +193,38 @@ void SaveHdf5(const ArtefactTree& tree, const std::string& path) {
   }
 }
 
+Dataset ReadHdf5Dataset(const std::string& path, const std::string& dataset) {
+  {
+    std::ifstream probe(path);
+    if (!probe) throw InputError(path, "", "cannot open file (missing or unreadable)");
+  }
+  if (!LooksLikeHdf5(path)) throw InputError(path, "", "not an HDF5 file (bad signature)");
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  static QuietHdf5 quiet;
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    if (dataset.empty() || dataset[0] != '/') throw InputError(path, dataset, "dataset path must start with /");
+    // H5Lexists needs every intermediate group to exist: walk the prefixes.
+    for (size_t pos = dataset.find('/', 1);; pos = dataset.find('/', pos + 1)) {
+      const std::string prefix = dataset.substr(0, pos);
+      if (!file.nameExists(prefix)) throw InputError(path, dataset, "no such dataset (" + prefix + " does not exist)");
+      if (pos == std::string::npos) break;
+    }
+    if (file.childObjType(dataset) != H5O_TYPE_DATASET) throw InputError(path, dataset, "is not a dataset");
+    Dataset d = ReadDataset(file.openDataSet(dataset), dataset);
+    if (d.dtype == DType::kInt64) {
+      d.f64.assign(d.i64.begin(), d.i64.end());
+      d.i64.clear();
+      d.dtype = DType::kFloat64;
+    }
+    return d;
+  } catch (const InputError& e) {
+    throw InputError(path, e.field().empty() ? dataset : e.field(), e.detail());
+  } catch (const H5::Exception& e) {
+    throw InputError(path, dataset, "cannot read dataset: " + e.getDetailMsg());
+  }
+}
+
 ArtefactTree LoadHdf5(const std::string& path) {
   {
     std::ifstream probe(path);

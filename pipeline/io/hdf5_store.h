@@ -21,6 +21,12 @@ void SaveHdf5(const ArtefactTree& tree, const std::string& path);
 // InputError naming the file (and the object path).
 ArtefactTree LoadHdf5(const std::string& path);
 
+// Reads one dataset of any HDF5 file (not necessarily an msk artefact), e.g.
+// an EMG matrix for msk-synergies --in-matrix. Integer and float classes are
+// read as float64. Missing file/dataset or another type → InputError naming
+// the file and the dataset path.
+Dataset ReadHdf5Dataset(const std::string& path, const std::string& dataset);
+
 // True when the file starts with the HDF5 signature.
 bool LooksLikeHdf5(const std::string& path);
 
