@@ -98,6 +98,16 @@ void BM_DerivativeEvaluation(benchmark::State& bs) {
 }
 BENCHMARK(BM_DerivativeEvaluation)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// Building an Arm from a loaded spec (one per worker thread, arm.h).
+void BM_BuildArm(benchmark::State& bs) {
+  const ModelSpec spec = LoadModelSpec(DefaultModelPath());
+  for (auto _ : bs) {
+    Arm arm(spec);
+    benchmark::DoNotOptimize(arm.DefaultState().getTime());
+  }
+}
+BENCHMARK(BM_BuildArm)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace msk
 

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "pipeline/model/arm_integrator.h"
 
@@ -63,6 +64,27 @@ TEST(ArmSimulation, RunsAreBitIdentical) {
   const RunResult a = Simulate(arm, 0.05, 0.1, IntegratorOptions{}), b = Simulate(arm, 0.05, 0.1, IntegratorOptions{});
   for (int k = 0; k < 5; ++k) EXPECT_EQ(a.q[k], b.q[k]);
   EXPECT_EQ(a.steps, b.steps);
+}
+
+TEST(ArmSimulation, OneArmPerThreadGivesSerialResults) {
+  // Simbody Systems are not safe to share between threads (a shared Arm gave
+  // diverging results and once a stale-cache exception): each worker builds
+  // its own Arm. Then any number of threads reproduce the serial run bit for bit.
+  const ModelSpec spec = LoadModelSpec(DefaultModelPath());
+  const auto run = [&spec] {
+    const Arm arm(spec);
+    return Simulate(arm, 0.03, 0.2, IntegratorOptions{});
+  };
+  const RunResult serial = run();
+  RunResult par[2];
+  std::thread t0([&] { par[0] = run(); });
+  std::thread t1([&] { par[1] = run(); });
+  t0.join();
+  t1.join();
+  for (const RunResult& p : par) {
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(p.q[k], serial.q[k]);
+    EXPECT_EQ(p.steps, serial.steps);
+  }
 }
 
 }  // namespace
