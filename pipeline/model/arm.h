@@ -14,10 +14,10 @@
 //
 // All methods are const and take the State explicitly (Simbody style), so one
 // Arm serves any number of states in one thread. Threads: build one Arm per
-// thread (cheap: 0.2 ms from a loaded ModelSpec, BM_BuildArm) — sharing one Simbody System between threads, even
-// with one State each, gave diverging results and a stale-cache exception in
-// our tests (tests/unit/model_arm_sim_test.cpp); one Arm per thread is
-// bit-identical to the serial run.
+// thread (0.2 ms from a loaded ModelSpec, BM_BuildArm). Sharing one Simbody
+// System between threads, even with one State each, gave diverging results
+// and a stale-cache exception in our tests; one Arm per thread is
+// bit-identical to the serial run (tests/unit/model_arm_sim_test.cpp).
 // Units: SI inside (m, s, rad, N, N m).
 #pragma once
 
