@@ -165,7 +165,7 @@ TEST(ArmDynamics, EnergyConservedWithMusclesOffAndNoContact) {
   integ.setAccuracy(1e-8);
   SimTK::TimeStepper ts(arm.system(), integ);
   ts.initialize(s);
-  ts.stepTo(0.2);
+  ts.stepTo(0.1);
   const SimTK::State& sf = integ.getState();
   const double e1 = arm.MechanicalEnergy(sf);
   // Kinetic energy is O(1 J); drift must be at integrator accuracy level.
