@@ -116,6 +116,7 @@ NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options) {
   result.initial_objective = best.initial_objective;
   result.objective_history = std::move(best.history);
   result.iterations = best.iterations;
+  result.coarse_iterations = best.coarse_iterations;
   result.best_restart = best_index;
   result.rejected_updates = best.rejected_updates;
   result.rejected_extrapolations = best.rejected_extrapolations;

@@ -85,7 +85,7 @@ struct NnmfOptions {
   std::optional<double> sparseness_w;    // S_w ∈ [0, 1) (Eq. 20); unset → unconstrained NMF
   int max_iterations = 5000;             // outer iterations (one H and one W update each)
   double tolerance = 1e-6;               // relative decrease of f over `window` iterations
-  int window = 10;                       // iterations
+  int window = 5;                        // iterations
   int restarts = 8;                      // random restarts (best kept)
   uint64_t seed = 1;                     // run seed; restart r uses MixSeed(seed, r)
   int threads = 1;                       // TBB threads for the restarts (result does not depend on it)
@@ -99,6 +99,9 @@ struct NnmfOptions {
   // (an m×l problem, nearly free). More sweeps → fewer passes over A.
   int hals_h_sweeps = 2;
   int hals_w_sweeps = 8;
+  // Unconstrained HALS with n ≥ 8000 columns: start from the solution of the
+  // same problem on every 8th column (recursively), see docs/synergies.md.
+  bool coarse_start = true;
   // Unconstrained HALS: extrapolate W and the start of H between passes
   // (Ang & Gillis 2019); safeguarded, so f still never increases. Ignored by
   // the multiplicative rule (clipped extrapolation creates zeros it cannot leave).
@@ -123,7 +126,8 @@ struct NnmfResult {
   double objective = 0.0;                 // ‖A − WH‖²_F of the returned W, H (computed directly)
   double initial_objective = 0.0;         // f at the random start of the best restart
   std::vector<double> objective_history;  // f after iterations 1..iterations (best restart)
-  int iterations = 0;                     // of the best restart
+  int iterations = 0;                     // of the best restart (on all of A)
+  int coarse_iterations = 0;              // iterations of its coarse start (coarse_start)
   int best_restart = 0;
   std::vector<NnmfRestart> restarts;      // every restart
   int rejected_updates = 0;               // updates rejected because f would have increased

@@ -27,7 +27,11 @@ constexpr double kExactFit = 1e-13;
 // The sparse W line search gives up when η falls below this multiple of η₀.
 constexpr double kMinStepRatio = 1e-14;
 // HALS sweeps of the pass that computes the starting H from the starting W.
-constexpr int kStartSweeps = 3;
+constexpr int kStartSweeps = 8;
+// Coarse start (see Run::CoarseStart): every 8th column, used when that gives
+// at least max(1000, 50 l) columns.
+constexpr Eigen::Index kCoarseStride = 8;
+constexpr Eigen::Index kCoarseMinColumns = 1000;
 // Extrapolation of the unconstrained solver (Ang & Gillis 2019, Neural Comput.
 // 31:417, "HER" with their recommended factors).
 constexpr double kBetaInitial = 0.5;
@@ -84,7 +88,12 @@ void HPassFixed(const MatrixXd& A, const MatrixXd& W, const VectorXd& scale, con
   const Panel Wf = W;
   const Index block = std::min(kBlock, n);
   Panel bt(block, l), t(block, l), d(block, l);
-  VectorXd dk(block);
+  // Column factors of the extrapolated start: (1 + β)·scale and β·prev_scale.
+  VectorXd now = scale, before = VectorXd::Zero(l);
+  if (ex.beta > 0.0) {
+    now = (1.0 + ex.beta) * scale;
+    before = ex.beta * *ex.prev_scale;
+  }
   Panel aht = Panel::Zero(m, l);
   Square hht = Square::Zero(l, l);
   Htout->resize(n, l);
@@ -94,18 +103,20 @@ void HPassFixed(const MatrixXd& A, const MatrixXd& W, const VectorXd& scale, con
     auto B = bt.topRows(b);
     auto T = t.topRows(b);
     B.noalias() = a_block.transpose() * Wf;
-    T = Htin.middleRows(j0, b) * scale.asDiagonal();
     if (ex.beta > 0.0) {
-      T = (T + ex.beta * (T - ex.Ht_prev->middleRows(j0, b) * ex.prev_scale->asDiagonal()))
+      // max(0, H + β(H − H_prev)) in one sweep over the block.
+      T = (Htin.middleRows(j0, b) * now.asDiagonal() - ex.Ht_prev->middleRows(j0, b) * before.asDiagonal())
               .cwiseMax(0.0);
+    } else {
+      T = Htin.middleRows(j0, b) * scale.asDiagonal();
     }
     if (kernel == HKernel::kHals) {
       for (int s = 0; s < sweeps; ++s) {
         for (Index k = 0; k < l; ++k) {
           if (inv_diag[k] == 0.0) continue;  // zero column of W: H_k does not matter
-          auto Dk = dk.head(b);
-          Dk.noalias() = T * G.col(k);
-          T.col(k) = (T.col(k) - (Dk - B.col(k)) * inv_diag[k]).cwiseMax(0.0);
+          // Row j of the block only reads row j of T, so updating column k in
+          // place while the lazy product reads T is the Gauss–Seidel step.
+          T.col(k) = (T.col(k) - (T.lazyProduct(G.col(k)) - B.col(k)) * inv_diag[k]).cwiseMax(0.0);
         }
       }
     } else {
@@ -278,7 +289,10 @@ class Run {
     W_.resize(m_, l_);
     Ht_.resize(n_, l_);
     Rng rng(seed);
-    if (svd_start) {
+    const bool coarse = CoarseStart(seed, svd_start);
+    if (coarse) {
+      // W from the coarse problem; H from it below (HALS from H = 0).
+    } else if (svd_start) {
       NndsvdaStart(A_, &W_, &Ht_);
     } else {
       for (Index k = 0; k < l_; ++k)
@@ -291,7 +305,7 @@ class Run {
     scale_ = VectorXd::Ones(l_);
     ones_ = VectorXd::Ones(l_);
     if (kernel_ == HKernel::kHals) {
-      if (!svd_start) Ht_.setZero();
+      if (coarse || !svd_start) Ht_.setZero();
       HPass(A_, W_, scale_, Ht_, Extrapolation{}, HKernel::kHals, kStartSweeps, &Htbuf_, &st_);
       Ht_.swap(Htbuf_);
     } else {
@@ -312,6 +326,29 @@ class Run {
     f_ = Objective(W_, st_, Ht_, scale_);
     out_.initial_objective = f_;
     f_all_.assign(1, f_);
+  }
+
+  // Coarse start of the unconstrained HALS solver for many columns: solve the
+  // same problem on every kCoarseStride-th column (recursively, with the same
+  // options and seed) and start from its W. W is m×l and overdetermined by
+  // far fewer than n columns, so most of the early iterations run at a
+  // fraction of the cost; the full problem then only refines. Returns whether
+  // W_ was set.
+  bool CoarseStart(uint64_t seed, bool svd_start) {
+    if (sparse_ || kernel_ != HKernel::kHals || !o_.coarse_start) return false;
+    if (n_ / kCoarseStride < std::max<Index>(kCoarseMinColumns, 50 * l_)) return false;
+    const Index nc = (n_ + kCoarseStride - 1) / kCoarseStride;
+    MatrixXd Ac(m_, nc);
+    for (Index j = 0; j < nc; ++j) Ac.col(j) = A_.col(j * kCoarseStride);
+    const double a2c = Ac.squaredNorm();
+    if (!(a2c > 0.0)) return false;
+    NnmfOptions oc = o_;
+    oc.record_history = false;
+    RunOutput c = Run(Ac, a2c, oc, seed, svd_start).Solve();
+    W_ = c.W;
+    out_.coarse_iterations = c.iterations + c.coarse_iterations;
+    out_.coarse_columns = nc;
+    return true;
   }
 
   // Convergence test after iteration k = it_ (sets status and message).

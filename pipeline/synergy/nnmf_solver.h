@@ -21,6 +21,8 @@ struct RunOutput {
   double initial_objective = 0.0;
   std::vector<double> history;     // f after each iteration
   int iterations = 0;
+  int coarse_iterations = 0;       // iterations of the coarse start(s), all levels
+  Eigen::Index coarse_columns = 0; // columns of the first coarse level (0: none)
   int rejected_updates = 0;
   int rejected_extrapolations = 0;
   NnmfTermination status = NnmfTermination::kNoConvergence;

@@ -119,6 +119,32 @@ TEST(Nnmf, PlantedSynergiesUnconstrainedHals) {
   }
 }
 
+TEST(Nnmf, CoarseStartOnManyColumns) {
+  // n = 9000 ≥ 8·1000: the unconstrained HALS starts from the solution on every 8th column.
+  const PlantedNnmf p = Planted(9000, 4, 0.5, 0.05, 313);
+  NnmfOptions o;
+  o.rank = 4;
+  o.restarts = 2;
+  o.threads = 2;
+  const NnmfResult r = Nnmf(p.A, o);
+  EXPECT_TRUE(r.converged()) << r.message;
+  EXPECT_GT(r.coarse_iterations, 0);
+  const SynergyMatch match = MatchSynergies(p.W, r.W);
+  for (int k = 0; k < 4; ++k) EXPECT_GE(match.cosine[k], 0.98) << "synergy " << k;
+  EXPECT_GE(r.vaf, p.true_vaf);
+  ExpectNonIncreasing(r);
+  ExpectConsistent(p.A, r);
+  // Same optimum as without the coarse start (to the convergence tolerance).
+  o.coarse_start = false;
+  const NnmfResult plain = Nnmf(p.A, o);
+  EXPECT_EQ(plain.coarse_iterations, 0);
+  EXPECT_NEAR(r.objective, plain.objective, 1e-4 * plain.objective);
+  // Deterministic with the coarse start too.
+  o.coarse_start = true;
+  o.threads = 1;
+  EXPECT_EQ(Nnmf(p.A, o).W, r.W);
+}
+
 TEST(Nnmf, ObjectiveNeverIncreasesForEveryAlgorithm) {
   const PlantedNnmf p = Planted(600, 3, 0.4, 0.1, 404);
   struct Variant {
