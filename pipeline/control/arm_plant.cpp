@@ -18,6 +18,10 @@ struct ArmPlant::Impl {
 
 namespace {
 
+// RK4 step of PredictTendonForces [s]: the fiber-length ODE relaxes with time constants of a
+// few ms (tendon stiffness against the force–velocity slope), so steps must stay well below.
+constexpr double kPredictionStep = 1e-3;
+
 std::unique_ptr<SimTK::Integrator> MakeIntegrator(const SimTK::MultibodySystem& system,
                                                   const ArmPlantOptions& o) {
   std::unique_ptr<SimTK::Integrator> integ;
@@ -158,7 +162,7 @@ Eigen::VectorXd ArmPlant::PredictTendonForces(const Eigen::VectorXd& u, double h
   const Eigen::MatrixXd R = arm_.MomentArms(s);
   const Eigen::VectorXd acc0 = -R * qddot_start, jerk = -R * (qddot_end - qddot_start) / horizon;
   const std::vector<ActivationDynamics> dyn = activation_dynamics();
-  const int steps = std::max(1, static_cast<int>(std::ceil(horizon / 2.5e-3 - 1e-9)));
+  const int steps = std::max(1, static_cast<int>(std::ceil(horizon / kPredictionStep - 1e-9)));
   const double h = horizon / steps;
   Eigen::VectorXd f(num_muscles());
   for (int i = 0; i < num_muscles(); ++i) {

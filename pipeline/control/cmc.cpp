@@ -68,6 +68,12 @@ StaticOptimizationProblem MakeProblem(const PlantLinearization& lin, const Eigen
   return p;
 }
 
+// Below kMinSecant apart in a⁺ the secant is replaced by the forward difference with an
+// excitation step kTangentStep (Δa⁺ ≈ 4e-3 over 10 ms), so the model varies continuously
+// between windows (a large fallback step made the slope jump and the controls chatter).
+constexpr double kMinSecant = 1e-3;
+constexpr double kTangentStep = 0.01;
+
 // The secant force model F(t+T) ≈ offset + slope·a⁺ through two window-integrated
 // predictions (header, ForceModel::kWindowIntegrated); overwrites lin's force terms.
 void FitWindowForceModel(const CmcPlant& plant, const Eigen::VectorXd& activation,
@@ -82,8 +88,8 @@ void FitWindowForceModel(const CmcPlant& plant, const Eigen::VectorXd& activatio
     u2[i] = std::clamp(previous_u[i], lo, hi);
     a1[i] = ActivationAfterWindow(u1[i], activation[i], T, dynamics[i]).activation;
     a2[i] = ActivationAfterWindow(u2[i], activation[i], T, dynamics[i]).activation;
-    if (std::abs(a2[i] - a1[i]) < 1e-3) {  // too close for a secant: step 0.05 inwards
-      u2[i] = u1[i] + (u1[i] + 0.05 <= hi ? 0.05 : -0.05);
+    if (std::abs(a2[i] - a1[i]) < kMinSecant) {  // too close for a secant: a tangent step
+      u2[i] = u1[i] + (u1[i] + kTangentStep <= hi ? kTangentStep : -kTangentStep);
       a2[i] = ActivationAfterWindow(u2[i], activation[i], T, dynamics[i]).activation;
     }
   }
@@ -126,13 +132,16 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
   const Eigen::VectorXd q0 = movement.q.row(0).transpose(), qd0 = movement.qdot.row(0).transpose();
   Eigen::VectorXd a = Eigen::VectorXd::Constant(nm, options.optimizer.excitation_min);
   Eigen::VectorXd reserve_prev = Eigen::VectorXd::Zero(nq);  // reserves acting now
+  // The activation-change penalty belongs to the windows: the steady state is Eq. 16 alone.
+  StaticOptimizationOptions steady = options.optimizer;
+  steady.activation_change_weight = 0;
   for (int it = 0; it < options.initial_iterations; ++it) {
     plant.Reset(0.0, q0, qd0, a);
     const PlantLinearization lin = plant.Linearize();
     const StaticOptimizationResult so = SolveStaticOptimization(
         MakeProblem(lin, movement.qddot.row(0).transpose(), a, std::numeric_limits<double>::infinity(),
                     dynamics, options.reserve_optimal_torque),
-        a, options.optimizer);
+        a, steady);
     a = so.excitation;  // steady state: a = u
     reserve_prev = so.reserve_torque;
   }

@@ -78,7 +78,12 @@ struct CmcOptions {
   int initial_iterations = 4;           // steady-state SO ↔ fiber equilibrium passes at t = 0
   bool state_prediction = true;         // map at the predicted state at t+T (above)
   int force_refits = 1;                 // re-fit the secant through the solution and re-solve
-  StaticOptimizationOptions optimizer;  // bounds [0.02, 1] and Ceres tolerances
+  // Bounds [0.02, 1], Ceres tolerances, and the activation-change weight w = 10 (header).
+  StaticOptimizationOptions optimizer = [] {
+    StaticOptimizationOptions o;
+    o.activation_change_weight = 10.0;
+    return o;
+  }();
   // Throws InputError naming the field.
   void validate() const;
 };

@@ -19,6 +19,7 @@ struct EliminatedProblem {
   Eigen::MatrixXd reserve;  // B_r·diag(T_o), for the constraint check
   Eigen::VectorXd lower, upper;  // bounds of v
   MuscleCost cost = MuscleCost::kActivation;
+  double change_weight = 0;  // √w of the activation-change residuals (0 = none)
   const StaticOptimizationProblem* p = nullptr;
 
   // kActivation: v = a⁺. kExcitation: v = u and a⁺ = a(t+T; u), continued smoothly outside
@@ -74,6 +75,7 @@ EliminatedProblem Eliminate(const StaticOptimizationProblem& p, const StaticOpti
   EliminatedProblem e;
   e.p = &p;
   e.cost = o.muscle_cost;
+  e.change_weight = std::sqrt(o.activation_change_weight);
   e.reserve = p.qddot_per_reserve * p.reserve_optimal_torque.asDiagonal();
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(e.reserve);
   if (!lu.isInvertible())
@@ -107,7 +109,8 @@ class FreeSetCost : public ceres::CostFunction {
       : e_(e), free_(std::move(free)), v_(std::move(v_fixed)) {
     nm_ = e.p->num_muscles();
     nq_ = e.p->num_coordinates();
-    set_num_residuals(nm_ + nq_);
+    nc_ = e.change_weight > 0 ? nm_ : 0;
+    set_num_residuals(nm_ + nq_ + nc_);
     mutable_parameter_block_sizes()->push_back(static_cast<int>(free_.size()));
   }
 
@@ -119,15 +122,17 @@ class FreeSetCost : public ceres::CostFunction {
     e_.Activation(v.data(), &a, &slope);
     for (int i = 0; i < nm_; ++i) residuals[i] = v[i];
     Eigen::Map<Eigen::VectorXd>(residuals + nm_, nq_) = e_.d - e_.C * a;
+    for (int i = 0; i < nc_; ++i) residuals[nm_ + nq_ + i] = e_.change_weight * (a[i] - e_.p->activation[i]);
     if (jacobians && jacobians[0]) {
       const int nf = static_cast<int>(free_.size());
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> j(
-          jacobians[0], nm_ + nq_, nf);
+          jacobians[0], nm_ + nq_ + nc_, nf);
       j.setZero();
       for (int k = 0; k < nf; ++k) {
         const int i = free_[k];
         j(i, k) = 1;
         j.block(nm_, k, nq_, 1) = -e_.C.col(i) * slope[i];
+        if (nc_) j(nm_ + nq_ + i, k) = e_.change_weight * slope[i];
       }
     }
     return true;
@@ -137,15 +142,16 @@ class FreeSetCost : public ceres::CostFunction {
   const EliminatedProblem& e_;
   std::vector<int> free_;
   Eigen::VectorXd v_;
-  int nm_ = 0, nq_ = 0;
+  int nm_ = 0, nq_ = 0, nc_ = 0;
 };
 
-// ∇(½‖v‖² + ½‖x(v)‖²) = v − diag(∂a⁺/∂v)·Cᵀ·x(v).
+// ∇(½‖v‖² + ½‖x(v)‖² + ½w‖a⁺(v) − a(t)‖²) = v + diag(∂a⁺/∂v)·(w(a⁺ − a(t)) − Cᵀ·x(v)).
 Eigen::VectorXd Gradient(const EliminatedProblem& e, const Eigen::VectorXd& v) {
   Eigen::VectorXd a, slope;
   e.Activation(v.data(), &a, &slope);
   const Eigen::VectorXd x = e.d - e.C * a;
-  return v - slope.asDiagonal() * (e.C.transpose() * x);
+  const double w = e.change_weight * e.change_weight;
+  return v + slope.asDiagonal() * (w * (a - e.p->activation) - e.C.transpose() * x);
 }
 
 double KktResidual(const EliminatedProblem& e, const Eigen::VectorXd& v) {
@@ -175,6 +181,8 @@ void StaticOptimizationOptions::validate() const {
   if (!(excitation_min >= 0 && excitation_min < excitation_max && excitation_max <= 1))
     throw InputError("", "excitation_min", "expected 0 <= excitation_min < excitation_max <= 1");
   if (max_iterations < 1) throw InputError("", "max_iterations", "expected an integer >= 1");
+  if (!(activation_change_weight >= 0) || !std::isfinite(activation_change_weight))
+    throw InputError("", "activation_change_weight", "expected a weight >= 0");
   if (!(function_tolerance > 0)) throw InputError("", "function_tolerance", "expected a number > 0");
   if (!(gradient_tolerance > 0)) throw InputError("", "gradient_tolerance", "expected a number > 0");
   if (!(parameter_tolerance > 0)) throw InputError("", "parameter_tolerance", "expected a number > 0");
@@ -303,7 +311,8 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   r.reserve_control = e.d - e.C * r.predicted_activation;
   r.reserve_torque = problem.reserve_optimal_torque.cwiseProduct(r.reserve_control);
   r.predicted_force = problem.force_offset + problem.force_slope.cwiseProduct(r.predicted_activation);
-  r.cost = v.squaredNorm() + r.reserve_control.squaredNorm();
+  r.cost = v.squaredNorm() + r.reserve_control.squaredNorm() +
+           options.activation_change_weight * (r.predicted_activation - problem.activation).squaredNorm();
   r.kkt_residual = KktResidual(e, v);
   r.gradient_scale = gradient_scale;
   const Eigen::VectorXd qddot = problem.qddot_passive + problem.qddot_per_force * r.predicted_force +

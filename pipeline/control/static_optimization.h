@@ -79,6 +79,8 @@ struct StaticOptimizationOptions {
   MuscleCost muscle_cost = MuscleCost::kActivation;
   double excitation_min = 0.02;      // u_min [-] (METHOD §3)
   double excitation_max = 1.0;       // u_max [-]
+  // w of an added ½w‖a(t+T) − a(t)‖² (0 = Eq. 16 alone); see the header comment.
+  double activation_change_weight = 0;
   int max_iterations = 100;          // Ceres LM iterations per subproblem
   double function_tolerance = 1e-16; // Ceres relative cost change
   double gradient_tolerance = 1e-12; // KKT tolerance, relative to StaticOptimizationResult::gradient_scale

@@ -1,0 +1,44 @@
+#include "pipeline/control/experiment_options.h"
+
+namespace msk {
+
+MovementPlanOptions MovementPlanOptionsFrom(const Experiment& e, double peg_radius) {
+  MovementPlanOptions o;
+  o.sample_interval = 1.0 / e.controller_rate;
+  o.initial_pose << e.initial_position[0], e.initial_position[1], e.initial_position[2],
+      e.initial_orientation[0], e.initial_orientation[1], e.initial_orientation[2];
+  o.peg_radius = peg_radius;
+  o.approach.speed = e.approach_speed;
+  o.approach.stop_above_contact = e.approach_stop_above_contact;
+  o.theta_x.amplitude = e.theta_x.amplitude;
+  o.theta_x.duration = e.theta_x.duration;
+  o.theta_y.amplitude = e.theta_y.amplitude;
+  o.theta_y.duration = e.theta_y.duration;
+  return o;
+}
+
+IkOptions IkOptionsFrom(const Experiment& e) {
+  IkOptions o;
+  o.position_weight = e.ik.position_weight;
+  o.orientation_weight = e.ik.orientation_weight;
+  o.joint_weight = e.ik.orientation_weight;
+  o.smoothness_weight = e.ik.smoothness_weight;
+  o.max_iterations = e.ik.max_iterations;
+  o.max_position_residual = e.ik.max_position_residual;
+  o.max_orientation_residual = e.ik.max_orientation_residual;
+  o.max_joint_residual = e.ik.max_orientation_residual;
+  return o;
+}
+
+CmcOptions CmcOptionsFrom(const Experiment& e) {
+  CmcOptions o;
+  o.window = e.cmc.window;
+  o.kp = e.cmc.kp;
+  o.kv = e.cmc.kv;
+  o.optimizer.excitation_min = e.cmc.excitation_min;
+  o.optimizer.excitation_max = e.cmc.excitation_max;
+  o.reserve_optimal_torque = e.cmc.reserve_optimal_torque;
+  return o;
+}
+
+}  // namespace msk
