@@ -51,7 +51,7 @@ PEG = {"radius": 0.0375, "length": 0.110, "mass": 0.10}
 GRASP_IN_HAND = [0.0, -0.070, -0.045]
 PEG_BELOW = 0.080
 HOLE = {"radius": 0.03765, "depth": 0.080, "top_outer_radius": 0.150}
-CONTACT = {"stiffness": 2.0e10, "dissipation": 2.0, "static_friction": 0.15,
+CONTACT = {"stiffness": 1.0e11, "dissipation": 2.0, "static_friction": 0.15,
            "dynamic_friction": 0.10, "viscous_friction": 0.0, "transition_velocity": 1.0e-3}
 
 # Wrap assignment: muscle -> list of (segment index (0-based, between point i
