@@ -8,7 +8,9 @@
 // bench/synergy_vs_sklearn.sh runs the unconstrained benchmarks and
 // scikit-learn on the same .npy files and prints the time ratios.
 //
-// Counters: vaf (uncentered VAF of the result), iterations (of the best restart).
+// Counters: vaf (uncentered VAF of the result), iterations (of the best
+// restart, on all columns), coarse_iterations (of its coarse start on every
+// 8th column, and recursively; each costs 1/8 of an iteration or less).
 // Every NNMF here uses tolerance 1e-4 (scikit-learn's default `tol`), one
 // restart and one thread unless the name says otherwise.
 #include <benchmark/benchmark.h>
@@ -87,6 +89,7 @@ void Run(benchmark::State& state, const msk::NnmfOptions& o) {
   }
   state.counters["vaf"] = r.vaf;
   state.counters["iterations"] = r.iterations;
+  state.counters["coarse_iterations"] = r.coarse_iterations;
   state.counters["true_vaf"] = p.true_vaf;
 }
 

@@ -228,6 +228,31 @@ TEST(Nnmf, BestRestartIsTheLowestObjectiveLowestIndex) {
   EXPECT_EQ(r.iterations, r.restarts[expected].iterations);
 }
 
+TEST(Nnmf, ScaleOfTheDataOnlyScalesH) {
+  // The step size of Hoyer's W update (η₀ = 1/λ_max(HHᵀ) with unit-norm rows
+  // of H) and every threshold are relative, so data in volts or in [0, 1]
+  // give the same synergies. Powers of two scale exactly in floating point
+  // (up to entries of H that decay into the subnormal range), so the results
+  // agree to round-off.
+  const PlantedNnmf p = Planted(500, 3, 0.5, 0.05, 111);
+  for (std::optional<double> sparseness : {std::optional<double>(0.5), std::optional<double>()}) {
+    NnmfOptions o;
+    o.rank = 3;
+    o.sparseness_w = sparseness;
+    o.restarts = 2;
+    const NnmfResult r = Nnmf(p.A, o);
+    for (double c : {1024.0, 1.0 / 1024.0}) {
+      const NnmfResult scaled = Nnmf(c * p.A, o);
+      const Eigen::MatrixXd expected_H = c * r.H;
+      SCOPED_TRACE(c);
+      EXPECT_LT((scaled.W - r.W).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LT((scaled.H - expected_H).cwiseAbs().maxCoeff(), 1e-12 * expected_H.maxCoeff());
+      EXPECT_EQ(scaled.iterations, r.iterations);
+      EXPECT_NEAR(scaled.vaf, r.vaf, 1e-12);
+    }
+  }
+}
+
 TEST(Nnmf, RankOneIsThePerronVector) {
   // For A > 0 the best rank-1 approximation σ₁u₁v₁ᵀ has u₁, v₁ > 0
   // (Perron–Frobenius), so it is also the best non-negative one.

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# msk's unconstrained NNMF against scikit-learn's NMF on the same planted
+# matrices (16 x 10^4 and 16 x 10^5, rank 4, tolerance 1e-4).
+#
+#   BUILD=build REPS=5 bench/synergy_vs_sklearn.sh
+#
+# Needs $BUILD/bench/synergy_nnmf_bench (cmake --build $BUILD --target
+# synergy_nnmf_bench) and Debian's python3-sklearn, run with /usr/bin/python3.
+# Steps: the bench writes the matrices as .npy; Google Benchmark times
+# msk::Nnmf (REPS repetitions, one thread, one restart); bench/sklearn_nmf.py
+# times scikit-learn's solvers cd and mu (both orientations, default threads
+# and one thread, REPS repeats); the minimum wall time of each configuration
+# is compared. Ratio = fastest scikit-learn configuration / msk. msk's
+# iterations print as "full+coarse" ("6+30c": 6 on all columns after 30 on
+# the coarse start, which run on every 8th column). Results go
+# to $OUT (default $BUILD/bench/synergy_vs_sklearn): msk.json, sklearn_*.json,
+# summary.json. docs/synergies.md explains the comparison.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+BUILD="${BUILD:-build}"
+REPS="${REPS:-5}"
+OUT="${OUT:-$BUILD/bench/synergy_vs_sklearn}"
+PY=/usr/bin/python3
+bench="$BUILD/bench/synergy_nnmf_bench"
+if [ ! -x "$bench" ]; then
+  echo "synergy_vs_sklearn: $bench not found; build it: cmake --build $BUILD --target synergy_nnmf_bench" >&2
+  exit 2
+fi
+"$PY" -c 'import sklearn' 2>/dev/null || { echo "synergy_vs_sklearn: $PY has no sklearn (apt install python3-sklearn)" >&2; exit 2; }
+mkdir -p "$OUT"
+
+echo "== matrices" >&2
+"$bench" --write_matrices="$OUT" >&2
+
+echo "== msk (Google Benchmark, $REPS repetitions)" >&2
+"$bench" --benchmark_filter='^BM_NnmfHals/' --benchmark_repetitions="$REPS" \
+  --benchmark_out="$OUT/msk.json" --benchmark_out_format=json >&2
+
+for n in 10000 100000; do
+  echo "== scikit-learn, n = $n" >&2
+  "$PY" "$here/sklearn_nmf.py" --matrix "$OUT/planted_16x$n.npy" --repeats "$REPS" \
+    > "$OUT/sklearn_${n}_default_threads.json"
+  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 \
+    "$PY" "$here/sklearn_nmf.py" --matrix "$OUT/planted_16x$n.npy" --repeats "$REPS" \
+    > "$OUT/sklearn_${n}_1_thread.json"
+done
+
+"$PY" - "$OUT" <<'EOF'
+import json, os, sys
+out = sys.argv[1]
+msk = json.load(open(os.path.join(out, "msk.json")))
+runs = {}
+for b in msk["benchmarks"]:
+    if b.get("run_type") != "iteration":
+        continue
+    name = b["run_name"]
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+    r = runs.setdefault(name, {"wall": [], "cpu": [], "vaf": b["vaf"],
+                               "iterations": "%d+%dc" % (b["iterations"], b.get("coarse_iterations", 0))})
+    r["wall"].append(b["real_time"] * scale)
+    r["cpu"].append(b["cpu_time"] * scale)
+summary = {"machine": msk.get("context", {}), "sizes": {}}
+print()
+print("%-8s %-34s %10s %10s %13s %8s" % ("n", "configuration", "wall s", "cpu s", "VAF", "iter"))
+for n in (10000, 100000):
+    rows = []
+    for name, r in sorted(runs.items()):
+        if "/n:%d/" % n in name:
+            init = "nndsvda" if "nndsvda:1" in name else "random"
+            rows.append({"who": "msk", "config": "msk hals, %s start, 1 thread" % init,
+                         "wall": min(r["wall"]), "cpu": min(r["cpu"]), "vaf": r["vaf"],
+                         "iterations": r["iterations"]})
+    for threads in ("default_threads", "1_thread"):
+        sk = json.load(open(os.path.join(out, "sklearn_%d_%s.json" % (n, threads))))
+        for r in sk["results"]:
+            rows.append({"who": "sklearn",
+                         "config": "sklearn %s %s, %s" % (r["solver"], r["orientation"], threads.replace("_", " ")),
+                         "wall": r["min_time_s"], "cpu": r["min_cpu_time_s"], "vaf": r["vaf"],
+                         "iterations": str(r["n_iter"]), "converged": r["converged"]})
+    for row in rows:
+        print("%-8d %-34s %10.4f %10.4f %13.9f %8s" % (n, row["config"], row["wall"], row["cpu"],
+                                                       row["vaf"], row["iterations"]))
+    sk_best = min((r for r in rows if r["who"] == "sklearn"), key=lambda r: r["wall"])
+    msk_default = next(r for r in rows if r["config"].startswith("msk hals, random"))
+    msk_svd = next(r for r in rows if r["config"].startswith("msk hals, nndsvda"))
+    entry = {"rows": rows, "fastest_sklearn": sk_best["config"]}
+    for key, m in (("msk_random_start", msk_default), ("msk_nndsvda_start", msk_svd)):
+        entry[key] = {"wall_ratio": sk_best["wall"] / m["wall"],
+                      "vaf_msk": m["vaf"], "vaf_sklearn": sk_best["vaf"],
+                      "vaf_equal_or_better": m["vaf"] >= sk_best["vaf"]}
+    summary["sizes"][str(n)] = entry
+    print("%-8d fastest scikit-learn: %s" % (n, sk_best["config"]))
+    for key, label in (("msk_random_start", "random start"), ("msk_nndsvda_start", "NNDSVDa start")):
+        e = entry[key]
+        print("%-8d msk (%s) is %.1fx faster (wall); VAF msk %.9f vs sklearn %.9f -> %s" % (
+            n, label, e["wall_ratio"], e["vaf_msk"], e["vaf_sklearn"],
+            "equal or better" if e["vaf_equal_or_better"] else "WORSE"))
+    print()
+json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
+print("summary: %s" % os.path.join(out, "summary.json"))
+EOF
