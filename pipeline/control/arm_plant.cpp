@@ -193,6 +193,7 @@ void ArmPlant::Advance(const Eigen::VectorXd& excitation, const Eigen::VectorXd&
   arm_.SetReserveTorques(s, reserve_torque);
   steps_ += IntegrateTo(*impl_->integrator, *impl_->stepper, s, s.getTime() + duration);
   arm_.system().realize(s, SimTK::Stage::Velocity);
+  if (arm_.has_contact() && arm_.Contact(s).touching) ++touching_;
 }
 
 }  // namespace msk

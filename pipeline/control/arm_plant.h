@@ -61,6 +61,8 @@ class ArmPlant : public CmcPlant {
 
   // Integrator steps taken so far (all Advance calls).
   long integrator_steps() const { return steps_; }
+  // Advance calls that ended with the peg touching the hole (0 when the arm has no contact).
+  int touching_samples() const { return touching_; }
   const Arm& arm() const { return arm_; }
 
  private:
@@ -69,6 +71,7 @@ class ArmPlant : public CmcPlant {
   ArmPlantOptions options_;
   std::unique_ptr<Impl> impl_;
   long steps_ = 0;
+  int touching_ = 0;
 };
 
 }  // namespace msk

@@ -210,14 +210,15 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
       iterations += so.iterations;
     }
     so.iterations = iterations;
-    for (int i = 0; i < nq; ++i) {
+    std::string over;
+    for (int i = 0; i < nq; ++i)
       if (std::abs(so.reserve_torque[i]) > options.max_reserve_torque)
-        throw NumericalError("CMC: infeasible window at sample " + std::to_string(k) + " (t = " + Num(t) +
-                             " s): the muscles cannot produce the desired acceleration of " + names[i] +
-                             " (" + Num(target[i]) + " rad/s^2); the reserve would need " +
-                             Num(so.reserve_torque[i]) + " N m, more than max_reserve_torque " +
-                             Num(options.max_reserve_torque) + " N m");
-    }
+        over += (over.empty() ? "" : ", ") + names[i] + " " + Num(so.reserve_torque[i]) + " N m (q̈* " +
+                Num(target[i]) + " rad/s^2)";
+    if (!over.empty())
+      throw NumericalError("CMC: infeasible window at sample " + std::to_string(k) + " (t = " + Num(t) +
+                           " s): the muscles cannot produce the desired accelerations; the reserves would need " +
+                           over + ", more than max_reserve_torque " + Num(options.max_reserve_torque) + " N m");
     // Muscle generalised forces B_r⁻¹·B_m·F at this state.
     const Eigen::VectorXd muscle_torque =
         now.qddot_per_reserve.partialPivLu().solve(now.qddot_per_force * force);
