@@ -109,6 +109,11 @@ NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options) {
     });
   }
   MSK_DEMAND(best_index >= 0, "no restart ran");
+  if (!std::isfinite(best.objective)) {
+    // Only reachable through overflow (entries near the largest double).
+    throw NumericalError("NNMF: the objective is not finite (restart " + std::to_string(best_index) +
+                         "); is A scaled to representable products?");
+  }
 
   result.W = std::move(best.W);
   result.H = std::move(best.H);

@@ -26,8 +26,13 @@
 //       kHals (default): hierarchical alternating least squares (Cichocki &
 //          Phan 2009; Gillis & Glineur 2012 inner repetitions): exact
 //          coordinate minimisation of each row of H and each column of W on
-//          the small l×l Gram matrices WᵀW and HHᵀ, in one streaming pass over A.
+//          the small l×l Gram matrices WᵀW and HHᵀ, in one streaming pass over A
+//          per iteration; accelerated by a safeguarded extrapolation of W and
+//          of the start of H (Ang & Gillis 2019, `extrapolate`) and, for
+//          n ≥ 8000, by starting from the solution on every 8th column
+//          (`coarse_start`).
 //       kMultiplicative: Lee & Seung's multiplicative rules (reference only).
+//   Starts: W ~ U(0, 1] per restart (or NNDSVDa for restart 0, init = kNndsvda).
 //
 // Every accepted update does not increase f; an update that would (which in
 // exact arithmetic only the line search can produce, in floating point also
@@ -64,7 +69,7 @@ enum class NnmfTermination {
 };
 std::string ToString(NnmfTermination t);
 
-// Update of H (both algorithms use the same W update rules described above).
+// Update of H in the sparse algorithm (its W update is always the projected gradient step).
 enum class NnmfHUpdate {
   kMultiplicative,  // Eq. 25 (Hoyer, Lee & Seung)
   kHals,            // exact coordinate descent on the rows of H (HALS)
@@ -142,7 +147,9 @@ struct NnmfResult {
 };
 
 // Factorises A. InputError for a bad A (empty, negative entry or NaN, named
-// "A(i,j)" 0-based, all-zero), rank > min(m, n), or invalid options.
+// "A(i,j)" 0-based, all-zero), rank > min(m, n), or invalid options;
+// NumericalError if the objective overflows. Not converging within
+// max_iterations is not an error: see status.
 NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options);
 
 }  // namespace msk

@@ -32,8 +32,10 @@ constexpr int kStartSweeps = 8;
 // at least max(1000, 50 l) columns.
 constexpr Eigen::Index kCoarseStride = 8;
 constexpr Eigen::Index kCoarseMinColumns = 1000;
-// Extrapolation of the unconstrained solver (Ang & Gillis 2019, Neural Comput.
-// 31:417, "HER" with their recommended factors).
+// Extrapolation of the unconstrained solver: the adaptive scheme of Ang &
+// Gillis (2019, Neural Computation 31(2)), factors chosen here on the planted
+// benchmark problems; iteration counts moved by at most ±2 over
+// β₀ ∈ [0.3, 0.9], γ ∈ [1.05, 1.3], η ∈ [1.5, 2] (16×10⁴, rank 4, random start).
 constexpr double kBetaInitial = 0.5;
 constexpr double kBetaGrow = 1.1;      // γ: β ← min(β̄, γβ) after a success
 constexpr double kBetaCapGrow = 1.05;  // γ̄: β̄ ← min(1, γ̄β̄) after a success

@@ -375,5 +375,13 @@ TEST(Nnmf, BadInputIsRefusedWithTheFieldNamed) {
   ExpectInputError(good, bad, "window");
 }
 
+TEST(Nnmf, OverflowIsANumericalError) {
+  NnmfOptions o;
+  o.rank = 2;
+  o.restarts = 1;
+  o.max_iterations = 50;
+  EXPECT_THROW(Nnmf(Eigen::MatrixXd::Constant(16, 40, 1e300), o), NumericalError);
+}
+
 }  // namespace
 }  // namespace msk
