@@ -10,7 +10,9 @@
 # msk::Nnmf (REPS repetitions, one thread, one restart); bench/sklearn_nmf.py
 # times scikit-learn's solvers cd and mu (both orientations, default threads
 # and one thread, REPS repeats); the minimum wall time of each configuration
-# is compared. Ratio = fastest scikit-learn configuration / msk. msk's
+# and of CPU time is compared: ratio = fastest scikit-learn configuration / msk,
+# in wall time and in CPU time (the CPU ratio is the one that stays put on a
+# machine shared with other jobs; read the wall ratio on an idle one). msk's
 # iterations print as "full+coarse" ("6+30c": 6 on all columns after 30 on
 # the coarse start, which run on every 8th column). Results go
 # to $OUT (default $BUILD/bench/synergy_vs_sklearn): msk.json, sklearn_*.json,
@@ -80,20 +82,23 @@ for n in (10000, 100000):
     for row in rows:
         print("%-8d %-34s %10.4f %10.4f %13.9f %8s" % (n, row["config"], row["wall"], row["cpu"],
                                                        row["vaf"], row["iterations"]))
-    sk_best = min((r for r in rows if r["who"] == "sklearn"), key=lambda r: r["wall"])
+    sklearn_rows = [r for r in rows if r["who"] == "sklearn"]
+    sk_wall = min(sklearn_rows, key=lambda r: r["wall"])
+    sk_cpu = min(sklearn_rows, key=lambda r: r["cpu"])
     msk_default = next(r for r in rows if r["config"].startswith("msk hals, random"))
     msk_svd = next(r for r in rows if r["config"].startswith("msk hals, nndsvda"))
-    entry = {"rows": rows, "fastest_sklearn": sk_best["config"]}
+    entry = {"rows": rows, "fastest_sklearn_wall": sk_wall["config"],
+             "fastest_sklearn_cpu": sk_cpu["config"]}
     for key, m in (("msk_random_start", msk_default), ("msk_nndsvda_start", msk_svd)):
-        entry[key] = {"wall_ratio": sk_best["wall"] / m["wall"],
-                      "vaf_msk": m["vaf"], "vaf_sklearn": sk_best["vaf"],
-                      "vaf_equal_or_better": m["vaf"] >= sk_best["vaf"]}
+        entry[key] = {"wall_ratio": sk_wall["wall"] / m["wall"], "cpu_ratio": sk_cpu["cpu"] / m["cpu"],
+                      "vaf_msk": m["vaf"], "vaf_sklearn": max(sk_wall["vaf"], sk_cpu["vaf"]),
+                      "vaf_equal_or_better": m["vaf"] >= max(sk_wall["vaf"], sk_cpu["vaf"])}
     summary["sizes"][str(n)] = entry
-    print("%-8d fastest scikit-learn: %s" % (n, sk_best["config"]))
+    print("%-8d fastest scikit-learn: %s (wall), %s (CPU)" % (n, sk_wall["config"], sk_cpu["config"]))
     for key, label in (("msk_random_start", "random start"), ("msk_nndsvda_start", "NNDSVDa start")):
         e = entry[key]
-        print("%-8d msk (%s) is %.1fx faster (wall); VAF msk %.9f vs sklearn %.9f -> %s" % (
-            n, label, e["wall_ratio"], e["vaf_msk"], e["vaf_sklearn"],
+        print("%-8d msk (%s): %.1fx faster in wall time, %.1fx in CPU time; VAF msk %.9f vs sklearn %.9f -> %s" % (
+            n, label, e["wall_ratio"], e["cpu_ratio"], e["vaf_msk"], e["vaf_sklearn"],
             "equal or better" if e["vaf_equal_or_better"] else "WORSE"))
     print()
 json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
