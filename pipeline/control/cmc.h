@@ -25,9 +25,12 @@
 //         kFrozen: F_offset + F_slope·a⁺ at the frozen fiber state of t_k
 //           (thelen_muscle.h ActuationAtState), the classic static-optimisation model.
 //     On the arm's wrist (tiny inertia, forces balancing gravity) the frozen current-state
-//     model misses q̈(t+T) by ~4 rad/s² RMS and tracks deviation to 2.2° RMS; the predicted
-//     model to 0.6 rad/s² and 0.21° (docs/cmc.md has the table). Warm-started from the
-//     previous sample's solution;
+//     model misses q̈(t+T) by ~4 rad/s² RMS and tracks deviation in theta_x to 2.2° RMS; the
+//     predicted model to 0.6 rad/s² and 0.18° (docs/cmc.md has the ablation table).
+//     The window's problem also carries ½w‖a⁺ − a(t)‖² (optimizer.activation_change_weight,
+//     w = 10): without it the one-window-ahead inversion of the lagging force makes the
+//     excitations ring (~14 Hz co-contraction limit cycle). Warm-started from the previous
+//     sample's solution;
 //  3. the plant is integrated forward over [t_k, t_k+h] with u and the reserve torques
 //     T_o·x held (zero-order hold), the real model with all its states.
 // With h = T this is OpenSim's CMC step; with h < T it is the receding-horizon form (the

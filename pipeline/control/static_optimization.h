@@ -40,6 +40,9 @@
 // `kkt_residual`). The warm
 // start's bounded variables seed the active set. For kActivation every subproblem is linear
 // (one Gauss–Newton step).
+// Optional activation-change term (options.activation_change_weight = w ≥ 0, msk's addition,
+// used by CMC against excitation ringing): the cost gets ½w‖a⁺ − a(t)‖², an extra residual
+// block √w(a⁺ − a(t)); for kActivation the problem stays a QP.
 // T = +∞ gives the steady-state problem a⁺ = u (used for the initial state).
 //
 // Units: q̈ [rad/s²], B_m [(rad/s²)/N], B_r [(rad/s²)/(N·m)], F [N], T_o [N·m], u, x, a [-].

@@ -22,7 +22,6 @@ namespace {
 const std::vector<std::string> kMovements = {"approach", "theta_x", "theta_y"};
 constexpr double kDeg = 57.29577951308232;
 
-std::vector<double> ToVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 nlohmann::json OptionsJson(const CmcOptions& o, const ArmPlantOptions& p) {
   const StaticOptimizationOptions& so = o.optimizer;

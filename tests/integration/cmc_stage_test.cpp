@@ -63,21 +63,23 @@ void ExpectSameDatasets(const std::string& a, const std::string& b) {
   }
 }
 
+// ctest runs every test in its own process, so the shared fixture only makes movements.h5
+// (0.3 s); the one test that needs activations runs msk-cmc itself.
 class CmcStage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir();
     const auto m = Movements(*dir_, kCi, *dir_ / "movements.h5");
     ASSERT_EQ(m.exit_code, 0) << m.err;
-    const auto c = Cmc(*dir_, kCi, *dir_ / "movements.h5", *dir_ / "activations.h5", 1);
-    ASSERT_EQ(c.exit_code, 0) << c.err;
   }
   static void TearDownTestSuite() { delete dir_; }
   static testing::TempDir* dir_;
 };
 testing::TempDir* CmcStage::dir_ = nullptr;
 
-TEST_F(CmcStage, PipelineWritesValidArtefactsWithEveryMovement) {
+TEST_F(CmcStage, PipelineWritesValidArtefactsIndependentOfTheThreadCount) {
+  const auto c1 = Cmc(*dir_, kCi, *dir_ / "movements.h5", *dir_ / "activations.h5", 1);
+  ASSERT_EQ(c1.exit_code, 0) << c1.err;
   for (const char* f : {"movements.h5", "activations.h5"}) {
     const auto v = testing::RunTool("msk-inspect", {"--validate", *dir_ / f}, dir_->path());
     EXPECT_EQ(v.exit_code, 0) << f << ": " << v.err;
@@ -95,11 +97,9 @@ TEST_F(CmcStage, PipelineWritesValidArtefactsWithEveryMovement) {
     EXPECT_EQ(s["contact_samples"], 0) << m;  // the prescribed movements never touch the hole
     EXPECT_EQ(s["solver"]["nonconverged_windows"], 0) << m;
   }
-}
-
-TEST_F(CmcStage, ResultsDoNotDependOnTheThreadCount) {
-  const auto c = Cmc(*dir_, kCi, *dir_ / "movements.h5", *dir_ / "activations_t2.h5", 2);
-  ASSERT_EQ(c.exit_code, 0) << c.err;
+  // Same datasets, bit for bit, with two threads.
+  const auto c2 = Cmc(*dir_, kCi, *dir_ / "movements.h5", *dir_ / "activations_t2.h5", 2);
+  ASSERT_EQ(c2.exit_code, 0) << c2.err;
   ExpectSameDatasets(*dir_ / "activations.h5", *dir_ / "activations_t2.h5");
 }
 

@@ -179,6 +179,33 @@ TEST(StaticOptimization, ActivationCostIsAnExactQpInThePredictedActivations) {
   }
 }
 
+TEST(StaticOptimization, ActivationChangeTermHasThePlantedOptimum) {
+  // ½‖a⁺‖² + ½‖d − C a⁺‖² + ½w‖a⁺ − a(t)‖² is stationary where (1 + w)a⁺ − w·a(t) = Cᵀx,
+  // x = d − C a⁺: plant x = v and a⁺* = (Cᵀv + w·a(t))/(1 + w) inside the box.
+  std::mt19937 rng(17);
+  const double w = 10;
+  const Eigen::MatrixXd C = Random(kDofs, kMuscles, &rng, 0.0, 1.0);
+  const Eigen::VectorXd v = Random(kDofs, 1, &rng, 0.0, 0.05);
+  const Eigen::VectorXd a0 = Random(kMuscles, 1, &rng, 0.1, 0.3);
+  const Eigen::VectorXd a_star = (C.transpose() * v + w * a0) / (1 + w);
+  StaticOptimizationProblem p = ProblemWithEliminatedForm(C, C * a_star + v, 0.010, &rng);
+  p.activation = a0;
+  StaticOptimizationOptions o;
+  o.activation_change_weight = w;
+  for (int i = 0; i < kMuscles; ++i) {
+    ASSERT_GT(a_star[i], ActivationAfterWindow(0.02, a0[i], 0.01, ActivationDynamics{}).activation);
+    ASSERT_LT(a_star[i], ActivationAfterWindow(1.0, a0[i], 0.01, ActivationDynamics{}).activation);
+  }
+  const StaticOptimizationResult r = SolveStaticOptimization(p, a0, o);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_LT((r.predicted_activation - a_star).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((r.reserve_control - v).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(r.cost, a_star.squaredNorm() + v.squaredNorm() + w * (a_star - a0).squaredNorm(), 1e-12);
+  // Without the term the optimum moves (to Cᵀv): the term is really in the problem.
+  const StaticOptimizationResult plain = SolveStaticOptimization(p, a0);
+  EXPECT_GT((plain.predicted_activation - a_star).cwiseAbs().maxCoeff(), 1e-3);
+}
+
 TEST(StaticOptimization, WeakMusclesSaturateAndReservesTakeTheRest) {
   // One DoF, one muscle that can produce at most 1 rad/s² at u = 1: asking 3 rad/s² leaves
   // the rest to the reserve, which then costs much more than the muscle at its bound.
