@@ -9,7 +9,8 @@
 //   Advance: excitations and reserve torques are the arm's discrete state variables; they are
 //     set, then a Simbody TimeStepper integrates the whole model (error-controlled RK-Merson
 //     by default, CPodes BDF for contact-stiff runs) to t + duration.
-// One State and one integrator per ArmPlant: use one instance per thread (the Arm is shared).
+// One State and one integrator per ArmPlant: use one instance per thread, and one Arm per
+// thread too (sharing an Arm across threads was measured to fail inside Simbody, docs/cmc.md).
 // Simbody stays out of this header.
 #pragma once
 
@@ -50,7 +51,7 @@ class ArmPlant : public CmcPlant {
   Eigen::VectorXd tendon_force() const override;
   PlantLinearization Linearize() const override;
   PlantLinearization LinearizeAt(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const override;
-  // Per muscle, RK4 on the fiber length (substeps ≤ 2.5 ms) with a(t) in closed form
+  // Per muscle, RK4 on the fiber length (substeps ≤ 1 ms) with a(t) in closed form
   // (activation_window.h) and l_mt(t) from the current length, speed and the moment arms
   // (cmc_plant.h); F from EvaluateMuscle.
   Eigen::VectorXd PredictTendonForces(const Eigen::VectorXd& excitation, double horizon,

@@ -20,13 +20,14 @@
 //         kWindowIntegrated (default): the secant through two predictions of F(t_k+T) by
 //           the plant, each muscle's own states (activation, fiber length) integrated over
 //           the window along the same kinematics (CmcPlant::PredictTendonForces), at
-//           u¹ = a(t_k) (hold) and u² = the previous window's excitation (or u¹ ± 0.05 when
-//           they coincide): this captures the lag of the tendon force behind activation;
+//           u¹ = a(t_k) (hold) and u² = the previous window's excitation (or u¹ ± 0.01 when
+//           they coincide), re-fitted through the solution and solved again `force_refits`
+//           times: this captures the lag of the tendon force behind activation;
 //         kFrozen: F_offset + F_slope·a⁺ at the frozen fiber state of t_k
 //           (thelen_muscle.h ActuationAtState), the classic static-optimisation model.
 //     On the arm's wrist (tiny inertia, forces balancing gravity) the frozen current-state
 //     model misses q̈(t+T) by ~4 rad/s² RMS and tracks deviation in theta_x to 2.2° RMS; the
-//     predicted model to 0.6 rad/s² and 0.18° (docs/cmc.md has the ablation table).
+//     predicted model to ~0.6 rad/s² and 0.18° (docs/cmc.md has the ablation table).
 //     The window's problem also carries ½w‖a⁺ − a(t)‖² (optimizer.activation_change_weight,
 //     w = 10): without it the one-window-ahead inversion of the lagging force makes the
 //     excitations ring (~14 Hz co-contraction limit cycle). Warm-started from the previous
