@@ -12,8 +12,10 @@ int main(int argc, char** argv) {
       argc, argv,
       {"msk-movements", "Prescribed movements (approach, theta_x, theta_y) and their joint trajectories by IK"},
       [&](CLI::App& app) {
+        // --threads is accepted for the pipeline's uniform command line; the IK of the three
+        // movements runs on one thread (0.15 s).
         msk::stage::AddStandardOptions(app, o, msk::stage::kModel | msk::stage::kExperiment | msk::stage::kOut |
-                                                   msk::stage::kSeed);
+                                                   msk::stage::kSeed | msk::stage::kThreads);
       },
       [&] {
         const msk::stage::MovementsRequest r{o.model, o.experiment, o.out, o.seed, o.force};
