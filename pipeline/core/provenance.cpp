@@ -1,5 +1,7 @@
 #include "pipeline/core/provenance.h"
 
+#include <filesystem>
+
 #include "pipeline/core/error.h"
 #include "pipeline/core/json_config.h"
 #include "pipeline/core/sha256.h"
@@ -16,7 +18,8 @@ std::string CurrentSha256(const InputFile& input) {
 }
 
 InputFile DescribeInput(const std::string& role, const std::string& path, const std::string& section) {
-  InputFile f{role, path, section, ""};
+  // Absolute, so the artefact can be checked from any working directory.
+  InputFile f{role, std::filesystem::absolute(path).lexically_normal().string(), section, ""};
   f.sha256 = CurrentSha256(f);
   return f;
 }

@@ -16,7 +16,7 @@ namespace msk {
 // an unrelated section of an experiment file does not make artefacts stale.
 struct InputFile {
   std::string role;     // "model", "experiment", "movements", ...
-  std::string path;     // as given on the command line
+  std::string path;     // absolute path at the time the artefact was made
   std::string section;  // "" = whole file
   std::string sha256;
 };
