@@ -13,12 +13,6 @@
 namespace msk {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 void CheckTrajectory(const JointTrajectory& m, int nq) {
   if (!(m.dt > 0) || !std::isfinite(m.dt)) throw InputError("", "dt", "expected a sample interval > 0 s");
@@ -32,7 +26,7 @@ void CheckTrajectory(const JointTrajectory& m, int nq) {
       for (int i = 0; i < nq; ++i)
         if (!std::isfinite(x(k, i)))
           throw InputError("", std::string(field) + "[" + std::to_string(k) + "][" + std::to_string(i) + "]",
-                           "expected a finite number, got " + Num(x(k, i)));
+                           "expected a finite number, got " + FormatNumber(x(k, i)));
   };
   check(m.q, "q_d");
   check(m.qdot, "qdot_d");
@@ -175,7 +169,7 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
     const Eigen::VectorXd force = plant.tendon_force();
     if (!q.allFinite() || !qdot.allFinite() || !act.allFinite())
       throw NumericalError("CMC: the plant state is not finite at sample " + std::to_string(k) +
-                           " (t = " + Num(t) + " s)");
+                           " (t = " + FormatNumber(t) + " s)");
     const PlantLinearization now = plant.Linearize();
     const Eigen::VectorXd target =
         DesiredAccelerationAt(movement, t + options.window) +
@@ -213,12 +207,12 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
     std::string over;
     for (int i = 0; i < nq; ++i)
       if (std::abs(so.reserve_torque[i]) > options.max_reserve_torque)
-        over += (over.empty() ? "" : ", ") + names[i] + " " + Num(so.reserve_torque[i]) + " N m (q̈* " +
-                Num(target[i]) + " rad/s^2)";
+        over += (over.empty() ? "" : ", ") + names[i] + " " + FormatNumber(so.reserve_torque[i]) + " N m (q̈* " +
+                FormatNumber(target[i]) + " rad/s^2)";
     if (!over.empty())
-      throw NumericalError("CMC: infeasible window at sample " + std::to_string(k) + " (t = " + Num(t) +
+      throw NumericalError("CMC: infeasible window at sample " + std::to_string(k) + " (t = " + FormatNumber(t) +
                            " s): the muscles cannot produce the desired accelerations; the reserves would need " +
-                           over + ", more than max_reserve_torque " + Num(options.max_reserve_torque) + " N m");
+                           over + ", more than max_reserve_torque " + FormatNumber(options.max_reserve_torque) + " N m");
     // Muscle generalised forces B_r⁻¹·B_m·F at this state.
     const Eigen::VectorXd muscle_torque =
         now.qddot_per_reserve.partialPivLu().solve(now.qddot_per_force * force);
@@ -277,18 +271,18 @@ std::vector<std::string> CheckCmcCriteria(const CmcResult& r, const CmcCriteria&
                                  ? r.coordinate_names[i]
                                  : std::to_string(i);
     if (s.rms_error[i] > c.max_rms_error)
-      failures.push_back(name + ": tracking RMS " + Num(s.rms_error[i] * kDeg) + " deg > " +
-                         Num(c.max_rms_error * kDeg));
+      failures.push_back(name + ": tracking RMS " + FormatNumber(s.rms_error[i] * kDeg) + " deg > " +
+                         FormatNumber(c.max_rms_error * kDeg));
     if (s.peak_error[i] > c.max_peak_error)
-      failures.push_back(name + ": tracking peak " + Num(s.peak_error[i] * kDeg) + " deg > " +
-                         Num(c.max_peak_error * kDeg));
+      failures.push_back(name + ": tracking peak " + FormatNumber(s.peak_error[i] * kDeg) + " deg > " +
+                         FormatNumber(c.max_peak_error * kDeg));
     if (s.peak_reserve[i] > c.max_reserve_ratio * s.peak_net_torque[i])
-      failures.push_back(name + ": peak reserve " + Num(s.peak_reserve[i]) + " N m > " +
-                         Num(c.max_reserve_ratio) + " x peak net torque " + Num(s.peak_net_torque[i]) + " N m");
+      failures.push_back(name + ": peak reserve " + FormatNumber(s.peak_reserve[i]) + " N m > " +
+                         FormatNumber(c.max_reserve_ratio) + " x peak net torque " + FormatNumber(s.peak_net_torque[i]) + " N m");
   }
   if (s.min_activation < c.min_activation - 1e-12 || s.max_activation > c.max_activation + 1e-12)
-    failures.push_back("activations span [" + Num(s.min_activation) + ", " + Num(s.max_activation) +
-                       "], outside [" + Num(c.min_activation) + ", " + Num(c.max_activation) + "]");
+    failures.push_back("activations span [" + FormatNumber(s.min_activation) + ", " + FormatNumber(s.max_activation) +
+                       "], outside [" + FormatNumber(c.min_activation) + ", " + FormatNumber(c.max_activation) + "]");
   return failures;
 }
 

@@ -10,15 +10,9 @@
 namespace msk {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 void Positive(double v, const std::string& field) {
-  if (!(v > 0) || !std::isfinite(v)) throw InputError("", field, "expected a number > 0, got " + Num(v));
+  if (!(v > 0) || !std::isfinite(v)) throw InputError("", field, "expected a number > 0, got " + FormatNumber(v));
 }
 
 // Number of samples k·h ≤ duration (+1 for t = 0), tolerant to round-off in duration/h.
@@ -66,14 +60,14 @@ IkTargets PlanApproach(const MovementPlanOptions& o) {
   const double travel = LowestPointHeight(o.initial_pose, o.peg_radius) - o.approach.stop_above_contact;
   if (!(travel > 0))
     throw InputError("", "initial_state",
-                     "the peg's lowest point starts " + Num(travel + o.approach.stop_above_contact) +
+                     "the peg's lowest point starts " + FormatNumber(travel + o.approach.stop_above_contact) +
                          " m above the hole's top face, not above the approach's stop height " +
-                         Num(o.approach.stop_above_contact) + " m");
+                         FormatNumber(o.approach.stop_above_contact) + " m");
   const double ramp = std::min(o.approach.ramp_time, 2 * travel / v);
   const double duration = ramp + (travel - 0.5 * v * ramp) / v;
   const int n = SamplesUpTo(duration, h);
   if (n < 4)
-    throw InputError("", "approach/speed", "the approach lasts " + Num(duration) +
+    throw InputError("", "approach/speed", "the approach lasts " + FormatNumber(duration) +
                                                " s: fewer than 4 samples at the controller rate");
   IkTargets t;
   t.dt = h;
@@ -174,9 +168,9 @@ MovementSet PlanMovements(const PoseKinematics& kinematics, const MovementPlanOp
   if (set.min_basic_lowest_point_height < options.approach.stop_above_contact)
     throw InputError("", "basic_start_lift",
                      "the basic movements bring the peg's lowest point to " +
-                         Num(set.min_basic_lowest_point_height) + " m above the hole's top face, below " +
-                         Num(options.approach.stop_above_contact) + " m: raise basic_start_lift (" +
-                         Num(options.basic_start_lift) + " m) so they stay contact-free");
+                         FormatNumber(set.min_basic_lowest_point_height) + " m above the hole's top face, below " +
+                         FormatNumber(options.approach.stop_above_contact) + " m: raise basic_start_lift (" +
+                         FormatNumber(options.basic_start_lift) + " m) so they stay contact-free");
   return set;
 }
 

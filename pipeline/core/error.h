@@ -59,6 +59,10 @@ class InternalError : public Error {
 std::string FormatInputMessage(const std::string& file, const std::string& field,
                                const std::string& what);
 
+// A number for a message: 6 significant digits ("0.0003", "1.5e+07"), not
+// std::to_string's fixed 6 decimals ("0.000300").
+std::string FormatNumber(double v);
+
 // Throws InternalError with file:line when an invariant of msk is broken.
 // Use for programmer errors, never for user input (that is InputError).
 [[noreturn]] void FailInvariant(const char* condition, const char* file, int line,

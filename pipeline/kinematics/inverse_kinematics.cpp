@@ -20,12 +20,6 @@ double WrapAngle(double a) { return std::remainder(a, kTwoPi); }
 
 bool IsAngle(int component) { return component >= kPoseThetaX; }
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 // Residual scale of each active row: component c (0–5) or joint (6 + i).
 struct ActiveRows {
@@ -191,13 +185,13 @@ void CheckTargets(const PoseKinematics& k, const IkTargets& t) {
     for (int c = 0; c < 6; ++c)
       if (t.pose_weight[c] > 0 && !std::isfinite(t.pose(r, c)))
         throw InputError("", "pose_target[" + std::to_string(r) + "][" + PoseComponentNames()[c] + "]",
-                         "expected a finite number, got " + Num(t.pose(r, c)));
+                         "expected a finite number, got " + FormatNumber(t.pose(r, c)));
   if (any_joint)
     for (Eigen::Index r = 0; r < t.joint_target.rows(); ++r)
       for (int i = 0; i < nq; ++i)
         if (t.joint_weight[i] > 0 && !std::isfinite(t.joint_target(r, i)))
           throw InputError("", "joint_target[" + std::to_string(r) + "][" + std::to_string(i) + "]",
-                           "expected a finite number, got " + Num(t.joint_target(r, i)));
+                           "expected a finite number, got " + FormatNumber(t.joint_target(r, i)));
 }
 
 // Fills the residual figures of `s`; returns true when every residual is within tolerance.
@@ -235,25 +229,25 @@ bool MeasureResiduals(const IkTargets& t, const ActiveRows& rows, const PoseTraj
   const int k = s.worst_sample;
   std::ostringstream what;
   what << "pose not reached within the joint ranges (or the smoothness weight is too strong): worst residuals position "
-       << Num(s.worst_position_residual) << " m (max " << Num(o.max_position_residual)
-       << "), orientation " << Num(s.worst_orientation_residual) << " rad (max "
-       << Num(o.max_orientation_residual) << "), held joints " << Num(s.worst_joint_residual)
-       << " rad (max " << Num(o.max_joint_residual) << "); target [x y z θx θy θz] = ["
+       << FormatNumber(s.worst_position_residual) << " m (max " << FormatNumber(o.max_position_residual)
+       << "), orientation " << FormatNumber(s.worst_orientation_residual) << " rad (max "
+       << FormatNumber(o.max_orientation_residual) << "), held joints " << FormatNumber(s.worst_joint_residual)
+       << " rad (max " << FormatNumber(o.max_joint_residual) << "); target [x y z θx θy θz] = ["
        << t.pose.row(k) << "]";
-  throw NumericalError("sample " + std::to_string(k) + " (t = " + Num(k * t.dt) + " s): " + what.str());
+  throw NumericalError("sample " + std::to_string(k) + " (t = " + FormatNumber(k * t.dt) + " s): " + what.str());
 }
 
 }  // namespace
 
 void IkOptions::validate() const {
   auto positive = [](double v, const char* field) {
-    if (!(v > 0) || !std::isfinite(v)) throw InputError("", field, "expected a number > 0, got " + Num(v));
+    if (!(v > 0) || !std::isfinite(v)) throw InputError("", field, "expected a number > 0, got " + FormatNumber(v));
   };
   positive(position_weight, "position_weight");
   positive(orientation_weight, "orientation_weight");
   positive(joint_weight, "joint_weight");
   if (!(smoothness_weight >= 0) || !std::isfinite(smoothness_weight))
-    throw InputError("", "smoothness_weight", "expected a number >= 0, got " + Num(smoothness_weight));
+    throw InputError("", "smoothness_weight", "expected a number >= 0, got " + FormatNumber(smoothness_weight));
   positive(function_tolerance, "function_tolerance");
   positive(gradient_tolerance, "gradient_tolerance");
   positive(parameter_tolerance, "parameter_tolerance");
@@ -347,8 +341,8 @@ IkResult SolveTrajectoryIk(const PoseKinematics& kinematics, const IkTargets& ta
       throw NumericalError("trajectory IK did not converge in " + std::to_string(summary.iterations) +
                            " iterations (" + cs.message + "); worst sample " +
                            std::to_string(summary.worst_sample) + ", position residual " +
-                           Num(summary.worst_position_residual) + " m, orientation residual " +
-                           Num(summary.worst_orientation_residual) + " rad");
+                           FormatNumber(summary.worst_position_residual) + " m, orientation residual " +
+                           FormatNumber(summary.worst_orientation_residual) + " rad");
     ThrowUnreachable(targets, summary, options);
   }
   DifferentiateSamples(result.q, targets.dt, &result.qdot, &result.qddot);
@@ -380,8 +374,8 @@ Eigen::VectorXd SolvePoseIk(const PoseKinematics& kinematics, const PoseVector& 
   if (!MeasureResiduals(t, rows, achieved, q.transpose(), options, &s)) {
     if (term == ceres::NO_CONVERGENCE)
       throw NumericalError("pose IK did not converge; position residual " +
-                           Num(s.worst_position_residual) + " m, orientation residual " +
-                           Num(s.worst_orientation_residual) + " rad");
+                           FormatNumber(s.worst_position_residual) + " m, orientation residual " +
+                           FormatNumber(s.worst_orientation_residual) + " rad");
     ThrowUnreachable(t, s, options);
   }
   return q;
