@@ -9,21 +9,46 @@ void IntegratorOptions::validate() const {
   if (!(max_step >= 0)) throw InputError("", "integrator/max_step", "expected max_step >= 0 (0 = no limit)");
   if (bdf_order_limit < 1 || bdf_order_limit > 5)
     throw InputError("", "integrator/bdf_order_limit", "expected 1..5");
+  if (esdirk_order != 3 && esdirk_order != 4)
+    throw InputError("", "integrator/esdirk_order", "expected 3 or 4");
 }
 
 IntegratorOptions::Method ParseIntegratorMethod(const std::string& name) {
+  if (name == "esdirk") return IntegratorOptions::Method::kEsdirk;
   if (name == "cpodes") return IntegratorOptions::Method::kCPodes;
   if (name == "rk-merson") return IntegratorOptions::Method::kRungeKuttaMerson;
-  throw InputError("", "integrator/method", "expected \"cpodes\" or \"rk-merson\", got \"" + name + "\"");
+  throw InputError("", "integrator/method",
+                   "expected \"esdirk\", \"cpodes\" or \"rk-merson\", got \"" + name + "\"");
 }
 
 const char* ToString(IntegratorOptions::Method m) {
-  return m == IntegratorOptions::Method::kCPodes ? "cpodes" : "rk-merson";
+  switch (m) {
+    case IntegratorOptions::Method::kEsdirk: return "esdirk";
+    case IntegratorOptions::Method::kCPodes: return "cpodes";
+    case IntegratorOptions::Method::kRungeKuttaMerson: return "rk-merson";
+  }
+  return "?";
 }
 
 ArmIntegrator::ArmIntegrator(const Arm& arm, const SimTK::State& initial, const IntegratorOptions& options)
     : arm_(arm), options_(options) {
   options_.validate();
+  if (options_.method == IntegratorOptions::Method::kEsdirk) {
+    ode_ = std::make_unique<ArmOde>(arm, initial,
+                                    options_.structured_jacobian ? ArmOde::JacobianMode::kStructured
+                                                                 : ArmOde::JacobianMode::kFiniteDifference);
+    EsdirkOptions eo;
+    eo.max_step = options_.max_step;
+    esdirk_ = std::make_unique<EsdirkIntegrator>(
+        *ode_, options_.esdirk_order == 3 ? EsdirkTableau::Ark324L2SA() : EsdirkTableau::Ark436L2SA(), eo,
+        ode_->Tolerances(options_.accuracy));
+    const Eigen::VectorXd y0 = ode_->Pack(initial);
+    esdirk_->Reset(initial.getTime(), y0);
+    if (!esdirk_->f().allFinite())
+      throw NumericalError("integrator initialisation failed: the initial state cannot be evaluated");
+    ode_->EnsureAt(esdirk_->t(), esdirk_->y());
+    return;
+  }
   if (options_.method == IntegratorOptions::Method::kCPodes) {
     auto* c = new SimTK::CPodesIntegrator(arm.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
     c->setOrderLimit(options_.bdf_order_limit);
@@ -44,15 +69,32 @@ ArmIntegrator::ArmIntegrator(const Arm& arm, const SimTK::State& initial, const 
 
 ArmIntegrator::~ArmIntegrator() = default;
 
-const SimTK::State& ArmIntegrator::state() const { return integ_->getState(); }
-double ArmIntegrator::time() const { return integ_->getTime(); }
+const SimTK::State& ArmIntegrator::state() const { return esdirk_ ? ode_->state() : integ_->getState(); }
+double ArmIntegrator::time() const { return esdirk_ ? esdirk_->t() : integ_->getTime(); }
 
 SimTK::State& ArmIntegrator::UpdState() {
   dirty_ = true;
-  return integ_->updAdvancedState();
+  return esdirk_ ? ode_->state() : integ_->updAdvancedState();
 }
 
 void ArmIntegrator::StepTo(double t) {
+  if (esdirk_) {
+    if (dirty_) {
+      // Restart from the edited state (its y may have changed too).
+      ode_->Invalidate();
+      esdirk_->Reset(esdirk_->t(), ode_->Pack(ode_->state()));
+      dirty_ = false;
+    }
+    if (t > esdirk_->t()) {
+      try {
+        esdirk_->AdvanceTo(t);
+      } catch (const NumericalError& e) {
+        throw NumericalError(std::string("integration failed: ") + e.what());
+      }
+    }
+    ode_->EnsureAt(esdirk_->t(), esdirk_->y());
+    return;
+  }
   try {
     if (dirty_) {
       integ_->reinitialize(SimTK::Stage::Position, false);
@@ -72,7 +114,13 @@ void ArmIntegrator::StepTo(double t) {
   }
 }
 
-long ArmIntegrator::num_steps() const { return integ_->getNumStepsTaken(); }
-long ArmIntegrator::num_attempts() const { return integ_->getNumStepsAttempted(); }
+long ArmIntegrator::num_steps() const { return esdirk_ ? esdirk_->stats().steps : integ_->getNumStepsTaken(); }
+long ArmIntegrator::num_attempts() const {
+  return esdirk_ ? esdirk_->stats().attempts() : integ_->getNumStepsAttempted();
+}
+long ArmIntegrator::num_realizations() const {
+  return esdirk_ ? ode_->realizations() : integ_->getNumRealizations();
+}
+const EsdirkStats* ArmIntegrator::esdirk_stats() const { return esdirk_ ? &esdirk_->stats() : nullptr; }
 
 }  // namespace msk

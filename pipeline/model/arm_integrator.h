@@ -1,10 +1,22 @@
-// Error-controlled forward integration of an Arm state (DESIGN.md §6): CPodes
-// (BDF + Newton; the choice for stiff peg–hole contact) or RK-Merson (explicit,
-// fine without contact). Excitations and reserve torques are discrete state
-// variables, constant between edits; after an edit through UpdState() the
-// integrator restarts from the edited state at the next StepTo (as Simbody's
-// TimeStepper does after an event handler changed the state), so results do
-// not depend on how often you step, only on when you edit.
+// Error-controlled forward integration of an Arm state (DESIGN.md §6,
+// docs/model.md §6):
+//   esdirk    (default) L-stable ESDIRK (ARK4(3)6L[2]SA, or ARK3(2)4L[2]SA),
+//             simplified Newton with the arm's structured Jacobian
+//             (arm_esdirk.h, arm_ode.h); the fast choice for the stiff
+//             peg–hole contact (~30x real time in contact at accuracy 1e-4);
+//   cpodes    Simbody's CPodes (BDF + Newton, order limit 2, finite-difference
+//             Jacobian over all 42 states), the earlier default;
+//   rk-merson explicit, fine without contact.
+// Excitations and reserve torques are discrete state variables, constant
+// between edits; after an edit through UpdState() the integrator restarts from
+// the edited state at the next StepTo (as Simbody's TimeStepper does after an
+// event handler changed the state). ESDIRK is a one-step method, so a restart
+// costs nothing (CPodes restarts at order 1: 14x more steps in contact at
+// 100 Hz ticks, measured); its StepTo(t) ends a step exactly at t (no
+// interpolation), so results depend on the StepTo times and the edits — in
+// RunTrial both are the controller ticks. CPodes/RK-Merson interpolate report
+// times and depend on the edit times only. Either way: same calls,
+// bit-identical results.
 #pragma once
 
 #include "pipeline/model/simbody_guard.h"
@@ -13,19 +25,30 @@
 #include <string>
 
 #include "pipeline/model/arm.h"
+#include "pipeline/model/arm_esdirk.h"
+#include "pipeline/model/arm_ode.h"
 
 namespace msk {
 
 struct IntegratorOptions {
-  enum class Method { kCPodes, kRungeKuttaMerson };
-  Method method = Method::kCPodes;
-  double accuracy = 1e-4;      // relative accuracy (Simbody setAccuracy) [-]; 1e-4 is faster than
-                               // 1e-3 in contact (fewer Newton failures, bench/arm_simulate_bench)
+  enum class Method { kEsdirk, kCPodes, kRungeKuttaMerson };
+  Method method = Method::kEsdirk;
+  // Accuracy [-]. ESDIRK: absolute tolerances accuracy × (1 rad, 1 rad/s, 1,
+  // l_opt) on (q, u, a, l_m), RMS norm (ArmOde::Tolerances). CPodes/RK-Merson:
+  // Simbody's setAccuracy. At 1e-4 ESDIRK puts the peg within 0.2 µm / 0.0003°
+  // of a 1e-7 reference after 1 s in contact; 1e-3 is not faster (more
+  // Newton failures at the longer steps). docs/model.md §6.
+  double accuracy = 1e-4;
   double max_step = 0.0;       // largest step [s]; 0 = no limit
   int bdf_order_limit = 2;     // CPodes only (1..5); 2 is A-stable-ish, robust with contact
+  int esdirk_order = 4;        // ESDIRK only: 4 (ARK4(3)6L[2]SA) or 3 (ARK3(2)4L[2]SA)
+  // ESDIRK only: structured Jacobian (10 realisations + closed-form muscle
+  // columns) or finite differences over all states (the test's oracle).
+  bool structured_jacobian = true;
   void validate() const;       // InputError naming the field ("integrator/<name>")
 };
-IntegratorOptions::Method ParseIntegratorMethod(const std::string& name);  // "cpodes" | "rk-merson"
+// "esdirk" | "cpodes" | "rk-merson"
+IntegratorOptions::Method ParseIntegratorMethod(const std::string& name);
 const char* ToString(IntegratorOptions::Method m);
 
 class ArmIntegrator {
@@ -43,16 +66,21 @@ class ArmIntegrator {
   // integrator fails.
   void StepTo(double t);
 
-  long num_steps() const;      // successful steps since construction
-  long num_attempts() const;   // step attempts (incl. rejected)
+  long num_steps() const;          // successful steps since construction
+  long num_attempts() const;       // step attempts (incl. rejected)
+  long num_realizations() const;   // realisations of the system (derivative evaluations)
+  const IntegratorOptions& options() const { return options_; }
+  // ESDIRK's counters (nullptr for the Simbody integrators).
+  const EsdirkStats* esdirk_stats() const;
   const Arm& arm() const { return arm_; }
 
  private:
   const Arm& arm_;
   IntegratorOptions options_;
-  std::unique_ptr<SimTK::Integrator> integ_;
+  std::unique_ptr<SimTK::Integrator> integ_;  // cpodes, rk-merson
+  std::unique_ptr<ArmOde> ode_;               // esdirk
+  std::unique_ptr<EsdirkIntegrator> esdirk_;
   bool dirty_ = false;
-  long steps_offset_ = 0, attempts_offset_ = 0;
 };
 
 }  // namespace msk
