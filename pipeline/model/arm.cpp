@@ -73,13 +73,15 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector& mobility_forces) const override {
     const int n = arm_.num_muscles();
     const FramePoses X = arm_.Poses(s);
+    // Once per evaluation, not once per muscle (the wrist kinematics are ~4 % of an evaluation).
+    const ProximalRowRates rates = arm_.ProximalRowRatesAt(s, X);
     const SimTK::Vector& z = s.getZ(forces_.getMySubsystemIndex());
     auto& dyn = SimTK::Value<std::vector<MuscleDynamics>>::updDowncast(
                     s.updCacheEntry(forces_.getMySubsystemIndex(), cache_)).upd();
     for (int i = 0; i < n; ++i) {
       const PathGeometry g = arm_.paths_[i].Evaluate(X);
       dyn[i] = EvaluateMuscle(z[z0_ + i], z[z0_ + n + i], g.length, arm_.params_[i]);
-      if (arm_.options_.muscles) arm_.ApplyTension(s, X, g, dyn[i].tendon_force, body_forces, mobility_forces);
+      if (arm_.options_.muscles) arm_.ApplyTension(X, rates, g, dyn[i].tendon_force, body_forces, mobility_forces);
     }
   }
 
@@ -459,6 +461,31 @@ void Arm::ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeo
       rates = ProximalRowRatesAt(s, X);
       break;
     }
+  ApplyTension(X, rates, g, T, body_forces, mobility_forces);
+}
+
+void Arm::ApplyTension(const FramePoses& X, const ProximalRowRates& rates, const PathGeometry& g, double T,
+                       SimTK::Vector_<SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const {
+  // The same loads as ApplyPointForce at both ends of every straight piece,
+  // summed per body here first: Simbody's Vector element access is not
+  // inlined, and a path has up to ~10 pieces (5 % of an evaluation).
+  std::array<SpatialVec, 4> load;
+  load.fill(SpatialVec(Vec3(0), Vec3(0)));
+  std::array<bool, 4> loaded{};
+  double tau_dev = 0, tau_flex = 0;
+  const auto add = [&](ModelFrame frame, const Vec3& p_G, const Vec3& f_G) {
+    const int fr = static_cast<int>(frame);
+    if (fr == 0) return;
+    const int body = fr == 4 ? 2 : (fr == 5 ? 3 : fr - 1);
+    const int simbody_frame = fr == 4 ? 3 : fr;  // proximal_row loads the radius
+    load[body] += SpatialVec((p_G - X[simbody_frame].p()) % f_G, f_G);
+    loaded[body] = true;
+    if (frame == ModelFrame::kProximalRow) {
+      const Vec3 r = p_G - X[4].p();
+      tau_dev += ~(rates.w_dev % r) * f_G;
+      tau_flex += ~(rates.w_flex % r) * f_G;
+    }
+  };
   for (size_t i = 0; i + 1 < g.nodes.size(); ++i) {
     if (!g.straight[i]) continue;
     const PathNode& a = g.nodes[i];
@@ -467,8 +494,14 @@ void Arm::ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeo
     const double len = d.norm();
     if (len < 1e-12) continue;
     const Vec3 f = (T / len) * d;  // pulls a towards b
-    ApplyPointForce(X, rates, a.frame, a.p_G, f, body_forces, mobility_forces);
-    ApplyPointForce(X, rates, b.frame, b.p_G, -f, body_forces, mobility_forces);
+    add(a.frame, a.p_G, f);
+    add(b.frame, b.p_G, -f);
+  }
+  for (int b = 0; b < 4; ++b)
+    if (loaded[b]) body_forces[mobod_[b]] += load[b];
+  if (tau_dev != 0 || tau_flex != 0) {
+    mobility_forces[3] += tau_dev;
+    mobility_forces[4] += tau_flex;
   }
 }
 

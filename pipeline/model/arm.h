@@ -164,6 +164,10 @@ class Arm {
   // Applies tension T [N] along a path geometry.
   void ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeometry& g, double T,
                     SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const;
+  // The same with the proximal-row rates computed once by the caller
+  // (ProximalRowRatesAt(s, X)); for loops over many paths.
+  void ApplyTension(const FramePoses& X, const ProximalRowRates& rates, const PathGeometry& g, double T,
+                    SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const;
   double PathSpeed(const FramePoses& X, const std::array<FrameVelocity, kNumModelFrames>& V,
                    const PathGeometry& g) const;
   const MusclePath& path(int i) const { return paths_[i]; }

@@ -82,7 +82,7 @@ struct EsdirkOptions {
   // Recompute J before the next step when the last step's worst Newton
   // contraction rate θ exceeded this (a stale J converging slowly costs more
   // derivative evaluations than a fresh one).
-  double jacobian_refresh_rate = 0.25;
+  double jacobian_refresh_rate = 0.5;
   double safety = 0.9;             // step controller safety factor [-]
   double max_growth = 5.0;         // largest step ratio after an accepted step [-]
   double max_shrink = 0.2;         // smallest step ratio after a rejected step [-]
@@ -153,7 +153,7 @@ class EsdirkIntegrator {
   double lu_h_ = -1;
   double step_theta_ = 0;     // worst contraction rate in the last attempt
   bool rejected_ = false;     // the last attempt was rejected
-  bool diverged_ = false;     // the last attempt's Newton iteration diverged (θ > 2 or non-finite)
+  bool diverged_ = false;     // the last attempt's Newton iteration diverged (θ >= 0.99 or non-finite)
   EsdirkStats stats_;
   // work
   std::vector<Eigen::VectorXd> F_, prev_F_;

@@ -104,6 +104,7 @@ void ArmOde::Jacobian(double t, const Eigen::VectorXd& y, const Eigen::VectorXd&
     Realize(t, y);
     const SimTK::SimbodyMatterSubsystem& matter = arm_.matter();
     const FramePoses X = arm_.Poses(state_);
+    const Arm::ProximalRowRates rates = arm_.ProximalRowRatesAt(state_, X);
     const int nb = matter.getNumBodies();
     Eigen::MatrixXd R(m_, kNq);
     Eigen::VectorXd lmt(m_);
@@ -114,7 +115,7 @@ void ArmOde::Jacobian(double t, const Eigen::VectorXd& y, const Eigen::VectorXd&
       lmt[i] = g.length;
       F.setToZero();
       mob.setToZero();
-      arm_.ApplyTension(state_, X, g, 1.0, F, mob);
+      arm_.ApplyTension(X, rates, g, 1.0, F, mob);
       matter.multiplyBySystemJacobianTranspose(state_, F, tau);
       for (int k = 0; k < kNq; ++k) R(i, k) = tau[k] + mob[k];
     }

@@ -133,9 +133,25 @@ void AddRimPlaneContacts(const Frame& f, double phi_low, ContactFeature feature,
 // samples of the rim inside the hole block and of the top edge inside the peg
 // give one contact at the deepest sample, along its nearest face's normal, if
 // that is deeper than the capture depth and than every analytic contact.
+constexpr int kFallbackSamples = 64;
+struct FallbackCircle {
+  double c[kFallbackSamples], s[kFallbackSamples];
+  FallbackCircle() {
+    for (int i = 0; i < kFallbackSamples; ++i) {
+      const double t = kTwoPi * (i + 0.5) / kFallbackSamples;
+      c[i] = std::cos(t);
+      s[i] = std::sin(t);
+    }
+  }
+};
+
 void AddDeepPenetrationFallback(const Frame& f, const PegHoleGeometry& g, double cap,
                                 std::vector<ContactPoint>* out) {
-  constexpr int kSamples = 64;
+  constexpr int kSamples = kFallbackSamples;
+  // The sample angles are fixed: their cosines and sines once (128 sincos per
+  // evaluation were 5 % of an arm derivative evaluation); same values as
+  // computing them here, so results are unchanged.
+  static const FallbackCircle circle;
   const double R = g.hole_radius;
   double analytic = 0;
   for (const ContactPoint& c : *out) analytic = std::max(analytic, c.depth);
@@ -144,8 +160,7 @@ void AddDeepPenetrationFallback(const Frame& f, const PegHoleGeometry& g, double
   best.depth = std::max(cap, analytic);
   bool found = false;
   for (int i = 0; i < kSamples; ++i) {
-    const double t = kTwoPi * (i + 0.5) / kSamples;
-    const Eigen::Vector3d P = f.Rim(t);
+    const Eigen::Vector3d P = f.p + f.r * (circle.c[i] * f.ex + circle.s[i] * f.ey);
     const double rho = Rho(P);
     if (P.z() < 0 && rho > R && rho < g.top_face_radius) {
       const double d = std::min(-P.z(), rho - R);
@@ -157,7 +172,7 @@ void AddDeepPenetrationFallback(const Frame& f, const PegHoleGeometry& g, double
         found = true;
       }
     }
-    const Eigen::Vector3d Q = Edge(R, t), v = Q - f.p;
+    const Eigen::Vector3d Q(R * circle.c[i], R * circle.s[i], 0), v = Q - f.p;
     const double s = v.dot(f.a);
     const Eigen::Vector3d radial = v - s * f.a;
     const double dist = radial.norm();
