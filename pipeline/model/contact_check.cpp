@@ -169,6 +169,12 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
   // states on the curved contact surface leaves it (wrong touching flag,
   // penetration and rest decisions).
   integ.setAllowInterpolation(false);
+  // CPODES stops (and prints "mxstep steps taken before reaching tout" to
+  // stderr) after its per-call step limit, 500 unless set; a long fall or a
+  // landing needs more steps than that between two checks. The limit here is
+  // only a guard against a stuck integration (reported as NumericalError).
+  constexpr int kStepLimit = 1000000;
+  integ.setInternalStepLimit(kStepLimit);
   TimeStepper stepper(system, integ);
   try {
     stepper.initialize(state);
@@ -181,7 +187,12 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
   for (int k = 1; k <= n_checks; ++k) {
     const double t = std::min(opt.max_time, k * opt.check_interval);
     try {
-      stepper.stepTo(t);
+      const Integrator::SuccessfulStepStatus status = stepper.stepTo(t);
+      if (status == Integrator::ReachedStepLimit)
+        throw NumericalError("contact-check: CPodes took more than " + std::to_string(kStepLimit) +
+                             " steps before t = " + std::to_string(t) + " s");
+    } catch (const NumericalError&) {
+      throw;
     } catch (const std::exception& e) {
       throw NumericalError(std::string("contact-check: CPodes failed at t = ") +
                            std::to_string(integ.getTime()) + ": " + e.what());
