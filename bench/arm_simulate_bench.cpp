@@ -134,7 +134,7 @@ BENCHMARK(BM_Simulate)
     ->Args({0, 1, 3, 1000, 0, 5})
     ->Args({0, 2, 3, 1000, 0, 5})
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+    ->Iterations(3);  // the counters average over the three runs (the machine is shared)
 
 // RunTrial with default TrialOptions (ESDIRK 1e-4, 100 Hz controller holding
 // u = 0.05, full record), 1 s: in contact (arg 1: after the 0.2 s pre-settle)
@@ -161,7 +161,7 @@ void BM_RunTrial(benchmark::State& bs) {
   bs.SetLabel(std::string("RunTrial defaults (") + ToString(TrialOptions{}.integrator.method) + ") " +
               (bs.range(0) ? "in contact" : "with impact"));
 }
-BENCHMARK(BM_RunTrial)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_RunTrial)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_DerivativeEvaluation(benchmark::State& bs) {
   const Arm& arm = TheArm(bs.range(0) != 0);

@@ -2,18 +2,41 @@
 
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 #include "pipeline/core/error.h"
 
 namespace msk {
 namespace {
 
-void AppendRow(Eigen::MatrixXd& m, const Eigen::VectorXd& row) {
-  const Eigen::Index n = m.rows();
-  if (m.cols() != row.size()) m.resize(n, row.size());
-  m.conservativeResize(n + 1, row.size());
-  m.row(n) = row.transpose();
-}
+// Rows of one record matrix, collected contiguously and appended to the
+// matrix once at the end of the trial (conservativeResize per tick copied the
+// whole matrix every tick: quadratic in the trial length, 10 % of a 10 s run).
+class RowBuffer {
+ public:
+  explicit RowBuffer(Eigen::MatrixXd* target) : target_(target) {}
+  void Append(const Eigen::VectorXd& row) {
+    if (cols_ < 0) cols_ = row.size();
+    MSK_DEMAND(row.size() == cols_, "TrialRecord: rows of one series must have one length");
+    data_.insert(data_.end(), row.data(), row.data() + row.size());
+  }
+  void Flush() {
+    if (cols_ <= 0 || data_.empty()) return;
+    Eigen::MatrixXd& m = *target_;
+    const Eigen::Index n0 = m.rows(), add = static_cast<Eigen::Index>(data_.size()) / cols_;
+    if (m.cols() != cols_) m.resize(n0, cols_);
+    m.conservativeResize(n0 + add, cols_);
+    m.bottomRows(add) =
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(data_.data(), add,
+                                                                                                 cols_);
+    data_.clear();
+  }
+
+ private:
+  Eigen::MatrixXd* target_;
+  Eigen::Index cols_ = -1;
+  std::vector<double> data_;
+};
 
 ControlInput Observe(const Arm& arm, const SimTK::State& s) {
   ControlInput in;
@@ -26,6 +49,7 @@ ControlInput Observe(const Arm& arm, const SimTK::State& s) {
     const ContactReport c = arm.Contact(s);
     in.touching = c.touching;
     in.contact_force = c.force;
+    in.contact_moment = c.moment;
     in.max_penetration = c.max_penetration;
   }
   in.activations = arm.activations(s);
@@ -60,23 +84,27 @@ TrialSummary RunTrial(const Arm& arm, const SimTK::State& initial, const TrialOp
   const double t0 = initial.getTime();
   const int ticks = static_cast<int>(std::floor(options.duration / options.control_period + 1e-9));
   const int n = arm.num_muscles();
+  TrialRecord unused;
+  TrialRecord& rec = record ? *record : unused;
+  RowBuffer q(&rec.q), qdot(&rec.qdot), pose(&rec.pose), contact_force(&rec.contact_force),
+      contact_moment(&rec.contact_moment), excitations(&rec.excitations), activations(&rec.activations),
+      fiber_lengths(&rec.fiber_lengths), tendon_forces(&rec.tendon_forces), reserve_torques(&rec.reserve_torques);
   const auto record_row = [&](const SimTK::State& s, const ControlInput& in, const Eigen::VectorXd& u,
                               const Vector5d& tau) {
     if (!record || !options.record) return;
-    record->t.push_back(in.t);
-    AppendRow(record->q, in.q);
-    AppendRow(record->qdot, in.qdot);
-    AppendRow(record->pose, PegPoseVector(in.pose));
-    AppendRow(record->contact_force, in.contact_force);
-    AppendRow(record->contact_moment,
-              arm.has_contact() ? Eigen::VectorXd(arm.Contact(s).moment) : Eigen::VectorXd(Eigen::Vector3d::Zero()));
-    record->touching.push_back(in.touching);
-    record->max_penetration.push_back(in.max_penetration);
-    AppendRow(record->excitations, u);
-    AppendRow(record->activations, in.activations);
-    AppendRow(record->fiber_lengths, arm.fiber_lengths(s));
-    AppendRow(record->tendon_forces, in.tendon_forces);
-    AppendRow(record->reserve_torques, tau);
+    rec.t.push_back(in.t);
+    q.Append(in.q);
+    qdot.Append(in.qdot);
+    pose.Append(PegPoseVector(in.pose));
+    contact_force.Append(in.contact_force);
+    contact_moment.Append(in.contact_moment);
+    rec.touching.push_back(in.touching);
+    rec.max_penetration.push_back(in.max_penetration);
+    excitations.Append(u);
+    activations.Append(in.activations);
+    fiber_lengths.Append(arm.fiber_lengths(s));
+    tendon_forces.Append(in.tendon_forces);
+    reserve_torques.Append(tau);
   };
   for (int k = 0; k <= ticks; ++k) {
     if (k > 0) {
@@ -113,6 +141,9 @@ TrialSummary RunTrial(const Arm& arm, const SimTK::State& initial, const TrialOp
       break;
     }
   }
+  for (RowBuffer* b : {&q, &qdot, &pose, &contact_force, &contact_moment, &excitations, &activations, &fiber_lengths,
+                       &tendon_forces, &reserve_torques})
+    b->Flush();
   summary.final_state = integ.state();
   summary.sim_time = integ.time() - t0;
   summary.steps = integ.num_steps();

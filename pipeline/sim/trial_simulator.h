@@ -31,6 +31,7 @@ struct ControlInput {
   Vector6d peg_velocity = Vector6d::Zero();  // (v [m/s], ω [rad/s]) in H
   bool touching = false;               // any peg–hole contact
   Eigen::Vector3d contact_force = Eigen::Vector3d::Zero();  // on the peg, in H [N]
+  Eigen::Vector3d contact_moment = Eigen::Vector3d::Zero(); // about the bottom-face centre, in H [N m]
   double max_penetration = 0;          // [m]
   Eigen::VectorXd activations;         // [n_muscles]
   Eigen::VectorXd tendon_forces;       // [n_muscles] [N]
@@ -47,7 +48,7 @@ using Controller = std::function<void(const ControlInput&, ControlOutput&)>;
 struct TrialOptions {
   double duration = 1.0;         // [s] after the initial time
   double control_period = 0.01;  // T [s] (100 Hz)
-  IntegratorOptions integrator;  // CPodes, accuracy 1e-4 by default
+  IntegratorOptions integrator;  // ESDIRK (L-stable, order 4), accuracy 1e-4 by default (arm_integrator.h)
   bool record = true;
   void validate() const;         // InputError naming the field ("trial/<name>")
 };
