@@ -120,23 +120,25 @@ void BM_Simulate(benchmark::State& bs) {
 }
 BENCHMARK(BM_Simulate)
     // in contact (after the 0.2 s pre-settle)
-    ->Args({1, 0, 4, 1000, 200, 4})  // the default
+    ->Args({1, 0, 4, 1000, 200, 3})  // the default
+    ->Args({1, 0, 3, 1000, 200, 3})
+    ->Args({1, 0, 4, 1000, 200, 4})
     ->Args({1, 0, 3, 1000, 200, 4})
-    ->Args({1, 0, 4, 1000, 200, 3})
     ->Args({1, 1, 4, 1000, 200, 2})  // the earlier default
     ->Args({1, 1, 3, 1000, 200, 2})
     // with the first impact
+    ->Args({1, 0, 4, 1000, 0, 3})
+    ->Args({1, 0, 3, 1000, 0, 3})
     ->Args({1, 0, 4, 1000, 0, 4})
-    ->Args({1, 0, 3, 1000, 0, 4})
     ->Args({1, 1, 4, 1000, 0, 2})
     // no contact
-    ->Args({0, 0, 4, 1000, 0, 4})
+    ->Args({0, 0, 4, 1000, 0, 3})
     ->Args({0, 1, 3, 1000, 0, 5})
     ->Args({0, 2, 3, 1000, 0, 5})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);  // the counters average over the three runs (the machine is shared)
 
-// RunTrial with default TrialOptions (ESDIRK 1e-4, 100 Hz controller holding
+// RunTrial with default TrialOptions (ESDIRK order 3, 1e-4, 100 Hz controller holding
 // u = 0.05, full record), 1 s: in contact (arg 1: after the 0.2 s pre-settle)
 // or including the first impact (arg 0).
 void BM_RunTrial(benchmark::State& bs) {

@@ -1,9 +1,9 @@
 // Error-controlled forward integration of an Arm state (DESIGN.md §6,
 // docs/model.md §6):
-//   esdirk    (default) L-stable ESDIRK (ARK4(3)6L[2]SA, or ARK3(2)4L[2]SA),
+//   esdirk    (default) L-stable ESDIRK (ARK3(2)4L[2]SA, or ARK4(3)6L[2]SA),
 //             simplified Newton with the arm's structured Jacobian
 //             (arm_esdirk.h, arm_ode.h); the fast choice for the stiff
-//             peg–hole contact (~30x real time in contact at accuracy 1e-4);
+//             peg–hole contact (~25x real time in contact at accuracy 1e-4);
 //   cpodes    Simbody's CPodes (BDF + Newton, order limit 2, finite-difference
 //             Jacobian over all 42 states), the earlier default;
 //   rk-merson explicit, fine without contact.
@@ -33,15 +33,18 @@ namespace msk {
 struct IntegratorOptions {
   enum class Method { kEsdirk, kCPodes, kRungeKuttaMerson };
   Method method = Method::kEsdirk;
-  // Accuracy [-]. ESDIRK: absolute tolerances accuracy × (1 rad, 1 rad/s, 1,
-  // l_opt) on (q, u, a, l_m), RMS norm (ArmOde::Tolerances). CPodes/RK-Merson:
-  // Simbody's setAccuracy. At 1e-4 ESDIRK puts the peg within 0.2 µm / 0.0003°
-  // of a 1e-7 reference after 1 s in contact; 1e-3 is not faster (more
-  // Newton failures at the longer steps). docs/model.md §6.
+  // Accuracy [-]. ESDIRK: absolute tolerances accuracy × (1 rad, 0.05 rad/s,
+  // 1, l_opt) on (q, u, a, l_m), RMS norm (ArmOde::Tolerances). CPodes/RK-Merson:
+  // Simbody's setAccuracy. At 1e-4 ESDIRK puts the peg within 0.5 µm /
+  // 0.0003° of a 1e-9 reference in every case of docs/model.md §6 (CPodes at
+  // 1e-4: up to 18 µm).
   double accuracy = 1e-4;
   double max_step = 0.0;       // largest step [s]; 0 = no limit
   int bdf_order_limit = 2;     // CPodes only (1..5); 2 is A-stable-ish, robust with contact
-  int esdirk_order = 4;        // ESDIRK only: 4 (ARK4(3)6L[2]SA) or 3 (ARK3(2)4L[2]SA)
+  // ESDIRK only: 3 (ARK3(2)4L[2]SA, 4 stages) or 4 (ARK4(3)6L[2]SA, 6 stages).
+  // At accuracy 1e-4 both stay within 0.6 µm of the reference in every case
+  // measured; order 3 needs 30 % fewer evaluations in sustained contact.
+  int esdirk_order = 3;
   // ESDIRK only: structured Jacobian (10 realisations + closed-form muscle
   // columns) or finite differences over all states (the test's oracle).
   bool structured_jacobian = true;

@@ -85,7 +85,8 @@ void ArmOde::Derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd* f) 
 
 Eigen::VectorXd ArmOde::Tolerances(double accuracy) const {
   Eigen::VectorXd tol(n_);
-  tol.head(2 * kNq).setConstant(accuracy);  // 1 rad, 1 rad/s
+  tol.head(kNq).setConstant(accuracy * kPositionScale);
+  tol.segment(kNq, kNq).setConstant(accuracy * kSpeedScale);
   for (int i = 0; i < m_; ++i) {
     tol[2 * kNq + i] = accuracy;                                                   // activation
     tol[2 * kNq + m_ + i] = accuracy * arm_.muscle_parameters()[i].optimal_fiber_length;  // fiber length

@@ -55,8 +55,17 @@ class ArmOde : public StiffOdeSystem {
   void Invalidate() { valid_ = false; }
 
   // Absolute tolerances for relative accuracy `accuracy`: accuracy × scale
-  // with scales 1 rad (q), 1 rad/s (u), 1 (a) and l_opt,i (l_i).
+  // with scales kPositionScale (q), kSpeedScale (u), 1 (a) and l_opt,i (l_i).
   Eigen::VectorXd Tolerances(double accuracy) const;
+  static constexpr double kPositionScale = 1.0;  // [rad]
+  // [rad/s]: the task's speeds, not 1 rad/s. In contact the peg creeps at
+  // ~0.5 mm/s (u ~ 1e-3 rad/s) and lands at <= ~20 mm/s (~0.05 rad/s at the
+  // 0.4 m lever); with a 1 rad/s scale the velocity tolerance at accuracy
+  // 1e-4 was 10 % of the creep speed and the peg pose was 2–4 µm off a 1e-9
+  // reference after 0.5 s of landing on the top face or of random
+  // excitations; with 0.05 rad/s, 0.25–0.43 µm (docs/model.md §6). The
+  // position and muscle scales matter far less (measured).
+  static constexpr double kSpeedScale = 0.05;
 
   const Arm& arm() const { return arm_; }
   long realizations() const { return realizations_; }
