@@ -92,7 +92,7 @@ void BM_Simulate(benchmark::State& bs) {
   const double t_start = s0.getTime();
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), 0.05);
   double sim = 0, wall = 0, cpu = 0;
-  long steps = 0, realizations = 0;
+  long steps = 0, realizations = 0, jacobians = 0, newton = 0, failures = 0;
   for (auto _ : bs) {
     const Clock clock;
     ArmIntegrator integ(arm, s0, opt);
@@ -105,11 +105,23 @@ void BM_Simulate(benchmark::State& bs) {
     sim += duration;
     steps += integ.num_steps();
     realizations += integ.num_realizations();
+    if (const EsdirkStats* st = integ.esdirk_stats()) {
+      jacobians += st->jacobian_evaluations;
+      newton += st->newton_iterations;
+      failures += st->newton_failures + st->error_test_failures;
+    }
   }
   bs.counters["rtf"] = sim / wall;
   bs.counters["rtf_cpu"] = sim / cpu;
   bs.counters["steps_per_sim_s"] = steps / sim;
   bs.counters["realizations_per_sim_s"] = realizations / sim;
+  if (opt.method == IntegratorOptions::Method::kEsdirk) {
+    // Where the evaluations go: Newton iterations, Jacobians (10 FD columns
+    // each), rejected attempts.
+    bs.counters["newton_per_sim_s"] = newton / sim;
+    bs.counters["jacobians_per_sim_s"] = jacobians / sim;
+    bs.counters["rejections_per_sim_s"] = failures / sim;
+  }
   std::string order = opt.method == IntegratorOptions::Method::kEsdirk
                           ? " order " + std::to_string(opt.esdirk_order)
                           : (opt.method == IntegratorOptions::Method::kCPodes
