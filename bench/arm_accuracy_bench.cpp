@@ -121,6 +121,8 @@ void Cases(benchmark::internal::Benchmark* b) {
     b->Args({c, 0, 4, 3});  // the default
     b->Args({c, 0, 3, 3});
     b->Args({c, 0, 4, 4});
+    b->Args({c, 0, 4, 2});  // TR-BDF2
+    b->Args({c, 0, 5, 2});
     b->Args({c, 1, 4, 2});  // the earlier default
     if (c <= 1) {
       b->Args({c, 1, 3, 2});

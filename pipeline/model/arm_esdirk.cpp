@@ -83,6 +83,37 @@ EsdirkTableau EsdirkTableau::Ark436L2SA() {
   return t;
 }
 
+EsdirkTableau EsdirkTableau::TrBdf2() {
+  EsdirkTableau t;
+  t.name = "TR-BDF2-ESDIRK";
+  t.order = 2;
+  t.embedded_order = 3;
+  const double g = 1.0 - std::sqrt(2.0) / 2.0;
+  const double w = std::sqrt(2.0) / 4.0;
+  t.gamma = g;
+  t.A = Eigen::MatrixXd::Zero(3, 3);
+  t.A(1, 0) = g;
+  t.A(1, 1) = g;
+  t.A(2, 0) = w;
+  t.A(2, 1) = w;
+  t.A(2, 2) = g;
+  t.b = t.A.row(2).transpose();
+  t.d.resize(3);
+  t.d << (1.0 - w) / 3.0, (3.0 * w + 1.0) / 3.0, g / 3.0;
+  t.c.resize(3);
+  t.c << 0.0, 2.0 * g, 1.0;
+  return t;
+}
+
+EsdirkTableau EsdirkTableau::OfOrder(int order) {
+  switch (order) {
+    case 2: return TrBdf2();
+    case 3: return Ark324L2SA();
+    case 4: return Ark436L2SA();
+    default: MSK_DEMAND(false, "EsdirkTableau::OfOrder: order 2, 3 or 4"); return {};
+  }
+}
+
 // ------------------------------------------------------------ options
 
 void EsdirkOptions::validate() const {
@@ -269,7 +300,7 @@ EsdirkIntegrator::Outcome EsdirkIntegrator::Attempt(double h, double* err_norm) 
 void EsdirkIntegrator::AdvanceTo(double t_end) {
   MSK_DEMAND(f0_.size() == n_, "EsdirkIntegrator: Reset before AdvanceTo");
   MSK_DEMAND(t_end >= t_, "EsdirkIntegrator::AdvanceTo: t_end before t");
-  const double q1 = 1.0 / (tab_.embedded_order + 1);
+  const double q1 = 1.0 / (tab_.error_order() + 1);
   long taken = 0;
   while (t_ < t_end) {
     if (++taken > opt_.max_steps_per_call) {

@@ -42,7 +42,9 @@ namespace msk {
 struct EsdirkTableau {
   std::string name;
   int order = 0;           // p of y_{n+1}
-  int embedded_order = 0;  // q of the embedded solution (error ~ h^(q+1))
+  int embedded_order = 0;  // q of the embedded solution
+  // The estimate y − ŷ is O(h^(min(p, q) + 1)): the step controller's exponent.
+  int error_order() const { return order < embedded_order ? order : embedded_order; }
   double gamma = 0;        // diagonal a_ii
   Eigen::MatrixXd A;       // s × s
   Eigen::VectorXd b, d, c; // weights, embedded weights, nodes (c_i = Σ_j a_ij)
@@ -54,6 +56,13 @@ struct EsdirkTableau {
   // Kennedy & Carpenter 2003, ARK4(3)6L[2]SA, implicit part: 6 stages,
   // order 4, embedded 3, L-stable, stiffly accurate, stage order 2.
   static EsdirkTableau Ark436L2SA();
+  // TR-BDF2 as an ESDIRK (Hosea & Shampine, Appl. Numer. Math. 20, 1996;
+  // MATLAB's ode23tb): 3 stages (trapezoidal rule to c = 2γ, then BDF2),
+  // γ = 1 − √2/2, order 2, L-stable, stiffly accurate; the embedded weights
+  // are of order 3 and estimate the error of the order-2 solution.
+  static EsdirkTableau TrBdf2();
+  // 2 → TrBdf2, 3 → Ark324L2SA, 4 → Ark436L2SA.
+  static EsdirkTableau OfOrder(int order);
 };
 
 // dy/dt = f(t, y), y in R^n.

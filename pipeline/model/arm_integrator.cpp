@@ -9,8 +9,8 @@ void IntegratorOptions::validate() const {
   if (!(max_step >= 0)) throw InputError("", "integrator/max_step", "expected max_step >= 0 (0 = no limit)");
   if (bdf_order_limit < 1 || bdf_order_limit > 5)
     throw InputError("", "integrator/bdf_order_limit", "expected 1..5");
-  if (esdirk_order != 3 && esdirk_order != 4)
-    throw InputError("", "integrator/esdirk_order", "expected 3 or 4");
+  if (esdirk_order < 2 || esdirk_order > 4)
+    throw InputError("", "integrator/esdirk_order", "expected 2, 3 or 4");
 }
 
 IntegratorOptions::Method ParseIntegratorMethod(const std::string& name) {
@@ -40,7 +40,7 @@ ArmIntegrator::ArmIntegrator(const Arm& arm, const SimTK::State& initial, const 
     EsdirkOptions eo;
     eo.max_step = options_.max_step;
     esdirk_ = std::make_unique<EsdirkIntegrator>(
-        *ode_, options_.esdirk_order == 3 ? EsdirkTableau::Ark324L2SA() : EsdirkTableau::Ark436L2SA(), eo,
+        *ode_, EsdirkTableau::OfOrder(options_.esdirk_order), eo,
         ode_->Tolerances(options_.accuracy));
     const Eigen::VectorXd y0 = ode_->Pack(initial);
     esdirk_->Reset(initial.getTime(), y0);

@@ -41,9 +41,11 @@ struct IntegratorOptions {
   double accuracy = 1e-4;
   double max_step = 0.0;       // largest step [s]; 0 = no limit
   int bdf_order_limit = 2;     // CPodes only (1..5); 2 is A-stable-ish, robust with contact
-  // ESDIRK only: 3 (ARK3(2)4L[2]SA, 4 stages) or 4 (ARK4(3)6L[2]SA, 6 stages).
-  // At accuracy 1e-4 both stay within 0.6 µm of the reference in every case
-  // measured; order 3 needs 30 % fewer evaluations in sustained contact.
+  // ESDIRK only: 2 (TR-BDF2, 3 stages), 3 (ARK3(2)4L[2]SA, 4 stages) or 4
+  // (ARK4(3)6L[2]SA, 6 stages). At accuracy 1e-4 all stay within 0.72 µm of
+  // the reference in every case measured; order 3 needs 30 % fewer evaluations
+  // than 4 in sustained contact, order 2 another 30 % fewer there but up to
+  // 46 % more through a landing on the top face (docs/model.md §6.2).
   int esdirk_order = 3;
   // ESDIRK only: structured Jacobian (10 realisations + closed-form muscle
   // columns) or finite differences over all states (the test's oracle).

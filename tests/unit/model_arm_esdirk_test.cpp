@@ -48,7 +48,7 @@ std::complex<double> Stability(const EsdirkTableau& t, std::complex<double> z) {
 class Tableaus : public ::testing::TestWithParam<int> {
  protected:
   EsdirkTableau tableau() const {
-    return GetParam() == 3 ? EsdirkTableau::Ark324L2SA() : EsdirkTableau::Ark436L2SA();
+    return EsdirkTableau::OfOrder(GetParam());
   }
 };
 
@@ -65,9 +65,13 @@ TEST_P(Tableaus, StructureAndOrderConditions) {
   EXPECT_EQ(t.b, Eigen::VectorXd(t.A.row(s - 1).transpose()));  // stiffly accurate
   ExpectOrderConditions(t, t.b, t.order);
   ExpectOrderConditions(t, t.d, t.embedded_order);
-  // The embedded method is of lower order: some order-p condition fails for d.
-  const double c_pow = t.d.dot(t.c.array().pow(t.order - 1).matrix());
-  EXPECT_GT(std::abs(c_pow - 1.0 / t.order), 1e-6);
+  // The two weight vectors differ in order: some condition of the higher
+  // order fails for the lower one (ARK: d is lower; TR-BDF2: b is lower).
+  const int high = std::max(t.order, t.embedded_order);
+  const Eigen::VectorXd& low = t.order < t.embedded_order ? t.b : t.d;
+  const double c_pow = low.dot(t.c.array().pow(high - 1).matrix());
+  EXPECT_GT(std::abs(c_pow - 1.0 / high), 1e-6);
+  EXPECT_EQ(t.error_order(), std::min(t.order, t.embedded_order));
 }
 
 TEST_P(Tableaus, LStable) {
@@ -83,7 +87,7 @@ TEST_P(Tableaus, LStable) {
   EXPECT_NEAR(Stability(t, z).real(), std::exp(z), 10 * std::pow(z, t.order + 1));
 }
 
-INSTANTIATE_TEST_SUITE_P(Esdirk, Tableaus, ::testing::Values(3, 4));
+INSTANTIATE_TEST_SUITE_P(Esdirk, Tableaus, ::testing::Values(2, 3, 4));
 
 // ---------------------------------------------------------------- problems
 
@@ -135,9 +139,11 @@ class ProtheroRobinson : public StiffOdeSystem {
   double lambda = -1e6;
 };
 
-EsdirkTableau Tab(int order) { return order == 3 ? EsdirkTableau::Ark324L2SA() : EsdirkTableau::Ark436L2SA(); }
+EsdirkTableau Tab(int order) { return EsdirkTableau::OfOrder(order); }
 
 TEST(EsdirkIntegrator, StiffLinearSystemMatchesMatrixExponential) {
+  // Orders 3 and 4; TR-BDF2's global error is order 2 (TrBdf2IsSecondOrder):
+  // with local error control its many more steps add up to ~40 tolerances.
   for (int order : {3, 4}) {
     LinearStiff sys;
     Eigen::VectorXd y0(3);
@@ -163,7 +169,7 @@ TEST(EsdirkIntegrator, StiffLinearSystemMatchesMatrixExponential) {
 TEST(EsdirkIntegrator, ProtheroRobinsonFollowsTheSmoothSolution) {
   // With λ h ≫ 1 an L-stable, stiffly accurate method tracks sin t with
   // steps set by the smooth solution, not by λ: a few hundred steps for 10 s.
-  for (int order : {3, 4}) {
+  for (int order : {2, 3, 4}) {
     ProtheroRobinson sys;
     EsdirkIntegrator integ(sys, Tab(order), EsdirkOptions{}, Eigen::VectorXd::Constant(1, 1e-6));
     integ.Reset(0.0, Eigen::VectorXd::Zero(1));
@@ -175,6 +181,27 @@ TEST(EsdirkIntegrator, ProtheroRobinsonFollowsTheSmoothSolution) {
     EXPECT_LT(worst, 1e-6) << order;
     EXPECT_LT(integ.stats().steps, 1000) << order;  // an explicit method needs > 1e6
   }
+}
+
+TEST(EsdirkIntegrator, TrBdf2IsSecondOrderOnProtheroRobinson) {
+  // Fixed steps h and h/2 (max_step = initial_step = h, a tolerance loose
+  // enough that no step is rejected): the error at t = 1 falls 4x. Stage
+  // order 2 = order 2, so the stiff problem shows no order reduction.
+  double err[2];
+  for (int r = 0; r < 2; ++r) {
+    const double h = r == 0 ? 0.02 : 0.01;
+    ProtheroRobinson sys;
+    EsdirkOptions o;
+    o.initial_step = h;
+    o.max_step = h;
+    EsdirkIntegrator integ(sys, EsdirkTableau::TrBdf2(), o, Eigen::VectorXd::Constant(1, 1.0));
+    integ.Reset(0.0, Eigen::VectorXd::Zero(1));
+    integ.AdvanceTo(1.0);
+    err[r] = std::abs(integ.y()[0] - std::sin(1.0));
+    EXPECT_EQ(integ.stats().error_test_failures, 0) << h;
+    EXPECT_GT(err[r], 1e-12) << h;  // above round-off, so the ratio means something
+  }
+  EXPECT_NEAR(std::log2(err[0] / err[1]), 2.0, 0.25) << err[0] << " " << err[1];
 }
 
 TEST(EsdirkIntegrator, ErrorShrinksWithTolerance) {
