@@ -6,16 +6,16 @@
 #
 # Needs $BUILD/bench/synergy_nnmf_bench (cmake --build $BUILD --target
 # synergy_nnmf_bench) and Debian's python3-sklearn, run with /usr/bin/python3.
-# Steps: the bench writes the matrices as .npy; Google Benchmark times
-# msk::Nnmf (REPS repetitions, one thread, one restart); bench/sklearn_nmf.py
-# times scikit-learn's solvers cd and mu (both orientations, default threads
-# and one thread, REPS repeats); the minimum wall time of each configuration
+# Steps: the bench writes the matrices as .npy; then REPS interleaved rounds,
+# each timing msk::Nnmf once (Google Benchmark, one thread, one restart) and
+# scikit-learn's solvers cd and mu once (bench/sklearn_nmf.py, both
+# orientations, default threads and one thread); the minimum wall time of each configuration
 # and of CPU time is compared: ratio = fastest scikit-learn configuration / msk,
 # in wall time and in CPU time (the CPU ratio is the one that stays put on a
 # machine shared with other jobs; read the wall ratio on an idle one). msk's
 # iterations print as "full+coarse" ("6+30c": 6 on all columns after 30 on
 # the coarse start, which run on every 8th column). Results go
-# to $OUT (default $BUILD/bench/synergy_vs_sklearn): msk.json, sklearn_*.json,
+# to $OUT (default $BUILD/bench/synergy_vs_sklearn): msk_<round>.json, sklearn_*_<round>.json,
 # summary.json. docs/synergies.md explains the comparison.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -34,25 +34,31 @@ mkdir -p "$OUT"
 echo "== matrices" >&2
 "$bench" --write_matrices="$OUT" >&2
 
-echo "== msk (Google Benchmark, $REPS repetitions)" >&2
-"$bench" --benchmark_filter='^BM_NnmfHals/' --benchmark_repetitions="$REPS" \
-  --benchmark_out="$OUT/msk.json" --benchmark_out_format=json >&2
-
-for n in 10000 100000; do
-  echo "== scikit-learn, n = $n" >&2
-  "$PY" "$here/sklearn_nmf.py" --matrix "$OUT/planted_16x$n.npy" --repeats "$REPS" \
-    > "$OUT/sklearn_${n}_default_threads.json"
-  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 \
-    "$PY" "$here/sklearn_nmf.py" --matrix "$OUT/planted_16x$n.npy" --repeats "$REPS" \
-    > "$OUT/sklearn_${n}_1_thread.json"
+# Interleaved rounds: msk once, then scikit-learn once, REPS times, so that
+# both sides sample the same stretch of time (on a shared VM the speed of the
+# machine drifts by 2x within minutes; timing one side after the other made
+# the ratio swing 3-7x between runs on 16 Dec 2026). Minimum over the rounds.
+for r in $(seq 1 "$REPS"); do
+  echo "== round $r/$REPS: msk" >&2
+  "$bench" --benchmark_filter='^BM_NnmfHals/' --benchmark_repetitions=1 \
+    --benchmark_out="$OUT/msk_$r.json" --benchmark_out_format=json >&2
+  for n in 10000 100000; do
+    echo "== round $r/$REPS: scikit-learn, n = $n" >&2
+    "$PY" "$here/sklearn_nmf.py" --matrix "$OUT/planted_16x$n.npy" --repeats 1 \
+      > "$OUT/sklearn_${n}_default_threads_$r.json"
+    OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 \
+      "$PY" "$here/sklearn_nmf.py" --matrix "$OUT/planted_16x$n.npy" --repeats 1 \
+      > "$OUT/sklearn_${n}_1_thread_$r.json"
+  done
 done
 
-"$PY" - "$OUT" <<'EOF'
+"$PY" - "$OUT" "$REPS" <<'EOF'
 import json, os, sys
-out = sys.argv[1]
-msk = json.load(open(os.path.join(out, "msk.json")))
+out, reps = sys.argv[1], int(sys.argv[2])
+msk_rounds = [json.load(open(os.path.join(out, "msk_%d.json" % r))) for r in range(1, reps + 1)]
+msk = msk_rounds[0]
 runs = {}
-for b in msk["benchmarks"]:
+for b in (b for m in msk_rounds for b in m["benchmarks"]):
     if b.get("run_type") != "iteration":
         continue
     name = b["run_name"]
@@ -73,8 +79,17 @@ for n in (10000, 100000):
                          "wall": min(r["wall"]), "cpu": min(r["cpu"]), "vaf": r["vaf"],
                          "iterations": r["iterations"]})
     for threads in ("default_threads", "1_thread"):
-        sk = json.load(open(os.path.join(out, "sklearn_%d_%s.json" % (n, threads))))
-        for r in sk["results"]:
+        merged = {}
+        for rnd in range(1, reps + 1):
+            sk = json.load(open(os.path.join(out, "sklearn_%d_%s_%d.json" % (n, threads, rnd))))
+            for r in sk["results"]:
+                key = (r["solver"], r["orientation"])
+                if key not in merged:
+                    merged[key] = dict(r)
+                else:
+                    merged[key]["min_time_s"] = min(merged[key]["min_time_s"], r["min_time_s"])
+                    merged[key]["min_cpu_time_s"] = min(merged[key]["min_cpu_time_s"], r["min_cpu_time_s"])
+        for r in merged.values():
             rows.append({"who": "sklearn",
                          "config": "sklearn %s %s, %s" % (r["solver"], r["orientation"], threads.replace("_", " ")),
                          "wall": r["min_time_s"], "cpu": r["min_cpu_time_s"], "vaf": r["vaf"],
