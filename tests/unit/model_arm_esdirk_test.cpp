@@ -24,7 +24,9 @@ void ExpectOrderConditions(const EsdirkTableau& t, const Eigen::VectorXd& w, int
   const Eigen::VectorXd one = Eigen::VectorXd::Ones(t.stages());
   const double tol = 1e-14;
   EXPECT_NEAR(w.dot(one), 1.0, tol) << t.name;
-  if (order >= 2) EXPECT_NEAR(w.dot(c), 0.5, tol) << t.name;
+  if (order >= 2) {
+    EXPECT_NEAR(w.dot(c), 0.5, tol) << t.name;
+  }
   if (order >= 3) {
     EXPECT_NEAR(w.dot(c.cwiseProduct(c)), 1.0 / 3, tol) << t.name;
     EXPECT_NEAR(w.dot(A * c), 1.0 / 6, tol) << t.name;
@@ -139,17 +141,15 @@ class ProtheroRobinson : public StiffOdeSystem {
   double lambda = -1e6;
 };
 
-EsdirkTableau Tab(int order) { return EsdirkTableau::OfOrder(order); }
-
 TEST(EsdirkIntegrator, StiffLinearSystemMatchesMatrixExponential) {
-  // Orders 3 and 4; TR-BDF2's global error is order 2 (TrBdf2IsSecondOrder):
+  // Orders 3 and 4; TR-BDF2's global error is order 2 (TrBdf2IsSecondOrderOnProtheroRobinson):
   // with local error control its many more steps add up to ~40 tolerances.
   for (int order : {3, 4}) {
     LinearStiff sys;
     Eigen::VectorXd y0(3);
     y0 << 1e-6, 0.0, 1.0;
     const double tol = 1e-7;
-    EsdirkIntegrator integ(sys, Tab(order), EsdirkOptions{}, Eigen::VectorXd::Constant(3, tol));
+    EsdirkIntegrator integ(sys, EsdirkTableau::OfOrder(order), EsdirkOptions{}, Eigen::VectorXd::Constant(3, tol));
     integ.Reset(0.0, y0);
     for (double t : {0.01, 0.1, 0.5, 1.0}) {
       integ.AdvanceTo(t);
@@ -171,7 +171,7 @@ TEST(EsdirkIntegrator, ProtheroRobinsonFollowsTheSmoothSolution) {
   // steps set by the smooth solution, not by λ: a few hundred steps for 10 s.
   for (int order : {2, 3, 4}) {
     ProtheroRobinson sys;
-    EsdirkIntegrator integ(sys, Tab(order), EsdirkOptions{}, Eigen::VectorXd::Constant(1, 1e-6));
+    EsdirkIntegrator integ(sys, EsdirkTableau::OfOrder(order), EsdirkOptions{}, Eigen::VectorXd::Constant(1, 1e-6));
     integ.Reset(0.0, Eigen::VectorXd::Zero(1));
     double worst = 0;
     for (int k = 1; k <= 100; ++k) {
@@ -213,7 +213,7 @@ TEST(EsdirkIntegrator, ErrorShrinksWithTolerance) {
   const Eigen::VectorXd exact = sys.Exact(1.0, y0);
   double previous = 1;
   for (double tol : {1e-4, 1e-6, 1e-8}) {
-    EsdirkIntegrator integ(sys, Tab(4), EsdirkOptions{}, Eigen::VectorXd::Constant(3, tol));
+    EsdirkIntegrator integ(sys, EsdirkTableau::OfOrder(4), EsdirkOptions{}, Eigen::VectorXd::Constant(3, tol));
     integ.Reset(0.0, y0);
     integ.AdvanceTo(1.0);
     const double err = std::abs(integ.y()[2] - exact[2]);
@@ -228,7 +228,7 @@ TEST(EsdirkIntegrator, DeterministicAndRestartable) {
     LinearStiff sys;
     Eigen::VectorXd y0(3);
     y0 << 1e-6, 0.0, 1.0;
-    EsdirkIntegrator integ(sys, Tab(4), EsdirkOptions{}, Eigen::VectorXd::Constant(3, 1e-6));
+    EsdirkIntegrator integ(sys, EsdirkTableau::OfOrder(4), EsdirkOptions{}, Eigen::VectorXd::Constant(3, 1e-6));
     integ.Reset(0.0, y0);
     for (int k = 1; k <= 20; ++k) {
       if (restart_every_call) integ.Reset(integ.t(), integ.y());
@@ -261,7 +261,7 @@ TEST(EsdirkIntegrator, RejectsBadOptionsAndUnderflowingSteps) {
       J->setZero(1, 1);
     }
   } broken;
-  EsdirkIntegrator integ(broken, Tab(4), EsdirkOptions{}, Eigen::VectorXd::Constant(1, 1e-6));
+  EsdirkIntegrator integ(broken, EsdirkTableau::OfOrder(4), EsdirkOptions{}, Eigen::VectorXd::Constant(1, 1e-6));
   integ.Reset(0.0, Eigen::VectorXd::Zero(1));
   EXPECT_THROW(integ.AdvanceTo(1.0), NumericalError);
 }
