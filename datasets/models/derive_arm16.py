@@ -540,7 +540,9 @@ def derive(ref_path):
     }
     spec["insertion_posture"] = Q_INSERT
     spec["derivation"] = [
-        "shoulder girdle locked: r_z=10 deg, shoulder_elv=30 deg, elv_angle=0; thorax, clavicle, scapula fixed to ground",
+        "shoulder girdle locked: r_z=%s, shoulder_elv=%s, elv_angle=%s; thorax, clavicle, scapula fixed to ground"
+        % tuple(("%g deg" % round(math.degrees(LOCKED[k]), 6)) if LOCKED[k] else "0"
+                for k in ("r_z", "shoulder_elv", "elv_angle")),
         "proximal_row is a massless frame of the coupled wrist mobilizer (2 dof)",
         "MovingPathPoints frozen at pro_sup = 0",
         "BRA ConditionalPathPoints replaced by the Elbow_BIC_BRD cylinder; PT-P4 kept unconditionally",
@@ -566,7 +568,19 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--reference", default=DEFAULT_REF)
     ap.add_argument("--out", default=os.path.join(HERE, "arm16.json"))
+    # Other postures, for studies such as datasets/models/scan_postures.py
+    # (docs/cmc.md §6); the defaults give the shipped arm16.json.
+    ap.add_argument("--shoulder-elv-deg", type=float, help="locked shoulder elevation (default 30)")
+    ap.add_argument("--elv-angle-deg", type=float, help="locked plane of elevation (default 0)")
+    ap.add_argument("--insertion-deg", help="insertion posture shoulder_rot,elbow_flexion (default -20,25)")
     args = ap.parse_args()
+    if args.shoulder_elv_deg is not None:
+        LOCKED["shoulder_elv"] = math.radians(args.shoulder_elv_deg)
+    if args.elv_angle_deg is not None:
+        LOCKED["elv_angle"] = math.radians(args.elv_angle_deg)
+    if args.insertion_deg is not None:
+        rot, elbow = (float(v) for v in args.insertion_deg.split(","))
+        Q_INSERT[0], Q_INSERT[1] = math.radians(rot), math.radians(elbow)
     spec = round_floats(derive(args.reference))
     with open(args.out, "w") as fh:
         json.dump(spec, fh, indent=1)
