@@ -1,9 +1,35 @@
 #include "pipeline/model/coupled_wrist.h"
 
+#include <atomic>
+#include <cstring>
+
 namespace msk {
 namespace {
 SimTK::Vec3 ToVec3(const Vec3d& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
 SimTK::Rotation AxisRotation(double angle, const SimTK::UnitVec3& axis) { return SimTK::Rotation(angle, axis); }
+
+unsigned long NextId() {
+  static std::atomic<unsigned long> next{1};
+  return next++;
+}
+
+// One slot per (object, argument list), per thread: thread-local so that
+// Arms in different threads never share it. Arguments compared bitwise.
+template <int N, class Value>
+struct Memo {
+  unsigned long id = 0;
+  double key[N];
+  Value value;
+  template <class F>
+  const Value& Get(unsigned long owner, const double (&args)[N], const F& compute) {
+    if (id != owner || std::memcmp(key, args, sizeof key) != 0) {
+      value = compute();
+      std::memcpy(key, args, sizeof key);
+      id = owner;
+    }
+    return value;
+  }
+};
 }  // namespace
 
 CoupledWrist::CoupledWrist(const CoupledWristSpec& spec)
@@ -13,9 +39,23 @@ CoupledWrist::CoupledWrist(const CoupledWristSpec& spec)
       b1_(ToVec3(spec.hand_deviation_axis)),
       b2_(ToVec3(spec.hand_flexion_axis)),
       p_off_(ToVec3(spec.hand_origin_in_proximal_row)),
-      g_(spec.hand_deviation_coupling_x, spec.hand_deviation_coupling_y) {}
+      g_(spec.hand_deviation_coupling_x, spec.hand_deviation_coupling_y),
+      id_(NextId()) {}
+
+CoupledWrist::CoupledWrist(const CoupledWrist& o)
+    : spec_(o.spec_), a1_(o.a1_), a3_(o.a3_), b1_(o.b1_), b2_(o.b2_), p_off_(o.p_off_), g_(o.g_), id_(NextId()) {}
 
 CoupledWrist::Kinematics CoupledWrist::Evaluate(double dev, double flex) const {
+  thread_local Memo<2, Kinematics> memo;
+  return memo.Get(id_, {dev, flex}, [&] { return Compute(dev, flex); });
+}
+
+CoupledWrist::HDotColumns CoupledWrist::EvaluateHDot(double dev, double flex, double ddev, double dflex) const {
+  thread_local Memo<4, HDotColumns> memo;
+  return memo.Get(id_, {dev, flex, ddev, dflex}, [&] { return ComputeHDot(dev, flex, ddev, dflex); });
+}
+
+CoupledWrist::Kinematics CoupledWrist::Compute(double dev, double flex) const {
   const double k = spec_.radiocarpal_flexion_ratio, k2 = spec_.hand_flexion_ratio;
   const SimTK::Rotation R1 = AxisRotation(dev, a1_);
   const SimTK::Rotation R_FP = R1 * AxisRotation(k * flex, a3_);
@@ -36,7 +76,7 @@ CoupledWrist::Kinematics CoupledWrist::Evaluate(double dev, double flex) const {
   return out;
 }
 
-CoupledWrist::HDotColumns CoupledWrist::EvaluateHDot(double dev, double flex, double ddev, double dflex) const {
+CoupledWrist::HDotColumns CoupledWrist::ComputeHDot(double dev, double flex, double ddev, double dflex) const {
   const double k = spec_.radiocarpal_flexion_ratio, k2 = spec_.hand_flexion_ratio;
   const SimTK::Rotation R1 = AxisRotation(dev, a1_);
   const SimTK::Rotation R_FP = R1 * AxisRotation(k * flex, a3_);

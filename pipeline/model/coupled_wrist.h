@@ -24,6 +24,8 @@ namespace msk {
 class CoupledWrist {
  public:
   explicit CoupledWrist(const CoupledWristSpec& spec);
+  CoupledWrist(const CoupledWrist& other);  // a new memo identity
+  CoupledWrist& operator=(const CoupledWrist&) = delete;
 
   struct Kinematics {
     SimTK::Rotation R_FP;   // proximal_row in F
@@ -31,11 +33,14 @@ class CoupledWrist {
     SimTK::Vec3 w_dev, w_flex;       // ω_P per unit ḋ, ḟ [rad/rad], in F
     SimTK::SpatialVec H_dev, H_flex; // columns of H: V_FM per unit ḋ, ḟ, in F
   };
+  // Memoised per thread for the last (dev, flex) of this object: Simbody asks
+  // for X_FM, H and Hᵀ of the same q ~9 times per realisation (and the arm's
+  // frames once more); a pure function, so the memo returns the same bits.
   Kinematics Evaluate(double dev, double flex) const;
   // The two columns of HDot = dH/dt at (q, q̇) = ((dev, flex), (ddev, dflex)),
   // in F [rad/s, m/s per unit rate]; HDot·q̇ is the bias acceleration A0_FM.
   struct HDotColumns { SimTK::SpatialVec dev, flex; };
-  HDotColumns EvaluateHDot(double dev, double flex, double ddev, double dflex) const;
+  HDotColumns EvaluateHDot(double dev, double flex, double ddev, double dflex) const;  // memoised likewise
 
   const CoupledWristSpec& spec() const { return spec_; }
 
@@ -44,6 +49,11 @@ class CoupledWrist {
   SimTK::UnitVec3 a1_, a3_, b1_, b2_;
   SimTK::Vec3 p_off_;
   SimmSpline g_;
+  // Identifies this object in the thread-local memos (never reused, unlike an
+  // address).
+  unsigned long id_;
+  Kinematics Compute(double dev, double flex) const;
+  HDotColumns ComputeHDot(double dev, double flex, double ddev, double dflex) const;
 };
 
 // Simbody MobilizedBody::Custom implementation of CoupledWrist (nq = nu = 2).

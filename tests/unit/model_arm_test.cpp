@@ -116,6 +116,23 @@ TEST(ArmMomentArms, PrintTableAtInsertionPosture) {
   }
 }
 
+// Evaluate is memoised per object and thread: alternating calls on two wrists
+// with different parameters (or on a copy) must each get their own values.
+TEST(CoupledWrist, MemoIsPerObject) {
+  CoupledWristSpec other = Spec().wrist;
+  other.radiocarpal_flexion_ratio *= 2;
+  const CoupledWrist a(Spec().wrist), b(other), a_copy(a);
+  const SimTK::Vec3 pa = a.Evaluate(0.1, 0.3).X_FM.p();
+  const SimTK::Vec3 pb = b.Evaluate(0.1, 0.3).X_FM.p();
+  EXPECT_NE(pa, pb);
+  EXPECT_EQ(a.Evaluate(0.1, 0.3).X_FM.p(), pa);
+  EXPECT_EQ(a_copy.Evaluate(0.1, 0.3).X_FM.p(), pa);
+  EXPECT_EQ(b.Evaluate(0.1, 0.3).X_FM.p(), pb);
+  const auto ha = a.EvaluateHDot(0.1, 0.3, 1.0, 2.0), hb = b.EvaluateHDot(0.1, 0.3, 1.0, 2.0);
+  EXPECT_NE(ha.flex, hb.flex);
+  EXPECT_EQ(a.EvaluateHDot(0.1, 0.3, 1.0, 2.0).flex, ha.flex);
+}
+
 TEST(CoupledWrist, HAndHDotMatchFiniteDifferences) {
   const CoupledWrist wrist(Spec().wrist);
   const double q[2] = {0.12, -0.4}, u[2] = {0.7, -1.3}, h = 1e-6;
