@@ -1,6 +1,7 @@
 #include "pipeline/model/arm.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "pipeline/core/error.h"
 #include "pipeline/model/coupled_wrist.h"
@@ -63,25 +64,39 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
     }
     const auto sub = forces_.getMySubsystemIndex();
     z0_ = s.allocateZ(sub, z);
-    excitation_ = s.allocateDiscreteVariable(sub, SimTK::Stage::Dynamics,
+    // u enters only ȧ (realizeAcceleration), not the tendon forces, so an edit
+    // of u invalidates only the Acceleration stage: after the controller's
+    // edit the forces and the articulated-body solve stay cached (ESDIRK's
+    // restart at every tick, docs/model.md §6.3).
+    excitation_ = s.allocateDiscreteVariable(sub, SimTK::Stage::Acceleration,
                                              new SimTK::Value<SimTK::Vector>(SimTK::Vector(n, arm_.spec_.minimum_activation)));
     cache_ = s.allocateCacheEntry(sub, SimTK::Stage::Dynamics,
                                   new SimTK::Value<std::vector<MuscleDynamics>>(std::vector<MuscleDynamics>(n)));
+    paths_cache_ = s.allocateCacheEntry(sub, SimTK::Stage::Position, new SimTK::Value<Paths>(Paths(n)));
+  }
+
+  // The paths depend on q only: evaluated at the Position stage, so a change
+  // of q̇ alone (the speed columns of the Jacobian) or of the muscle states
+  // reuses them; the buffers are reused as well (no allocation).
+  void realizePosition(const SimTK::State& s) const override {
+    Paths& c = SimTK::Value<Paths>::updDowncast(s.updCacheEntry(forces_.getMySubsystemIndex(), paths_cache_)).upd();
+    c.X = arm_.Poses(s);
+    // Once per evaluation, not once per muscle (the wrist kinematics are ~4 % of an evaluation).
+    c.rates = arm_.ProximalRowRatesAt(s, c.X);
+    for (int i = 0; i < arm_.num_muscles(); ++i) arm_.paths_[i].Evaluate(c.X, &c.geometry[i]);
   }
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SpatialVec>& body_forces, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobility_forces) const override {
     const int n = arm_.num_muscles();
-    const FramePoses X = arm_.Poses(s);
-    // Once per evaluation, not once per muscle (the wrist kinematics are ~4 % of an evaluation).
-    const ProximalRowRates rates = arm_.ProximalRowRatesAt(s, X);
-    const SimTK::Vector& z = s.getZ(forces_.getMySubsystemIndex());
-    auto& dyn = SimTK::Value<std::vector<MuscleDynamics>>::updDowncast(
-                    s.updCacheEntry(forces_.getMySubsystemIndex(), cache_)).upd();
+    const auto sub = forces_.getMySubsystemIndex();
+    const Paths& c = SimTK::Value<Paths>::downcast(s.getCacheEntry(sub, paths_cache_)).get();
+    const SimTK::Vector& z = s.getZ(sub);
+    auto& dyn = SimTK::Value<std::vector<MuscleDynamics>>::updDowncast(s.updCacheEntry(sub, cache_)).upd();
     for (int i = 0; i < n; ++i) {
-      const PathGeometry g = arm_.paths_[i].Evaluate(X);
-      dyn[i] = EvaluateMuscle(z[z0_ + i], z[z0_ + n + i], g.length, arm_.params_[i]);
-      if (arm_.options_.muscles) arm_.ApplyTension(X, rates, g, dyn[i].tendon_force, body_forces, mobility_forces);
+      const PathGeometry& g = c.geometry[i];
+      dyn[i] = EvaluateMuscle(z[z0_ + i], z[z0_ + n + i], g.length, arm_.params_[i], arm_.constants_[i]);
+      if (arm_.options_.muscles) arm_.ApplyTension(c.X, c.rates, g, dyn[i].tendon_force, body_forces, mobility_forces);
     }
   }
 
@@ -114,6 +129,13 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
   mutable SimTK::ZIndex z0_;
   mutable SimTK::DiscreteVariableIndex excitation_;
   mutable SimTK::CacheEntryIndex cache_;
+  struct Paths {
+    explicit Paths(int n) : geometry(n) {}
+    FramePoses X;
+    ProximalRowRates rates;
+    std::vector<PathGeometry> geometry;  // per muscle
+  };
+  mutable SimTK::CacheEntryIndex paths_cache_;
 };
 
 // Reserve ("virtual") actuators: one generalised torque per coordinate (METHOD §3).
@@ -210,6 +232,7 @@ Arm::Arm(ModelSpec spec, const ArmOptions& options) : spec_(std::move(spec)), op
     p.minimum_activation = spec_.minimum_activation;
     p.validate(spec_.file, "/muscles/" + std::to_string(params_.size()));
     params_.push_back(p);
+    constants_.emplace_back(p);
     paths_.emplace_back(m, spec_.wrap_surfaces);
   }
   wrist_ = std::make_unique<CoupledWrist>(spec_.wrist);
@@ -374,12 +397,25 @@ void Arm::SetFiberLengths(SimTK::State& s, const Eigen::VectorXd& l) const {
   SimTK::Vector& z = s.updZ(forces_->getMySubsystemIndex());
   for (int i = 0; i < num_muscles(); ++i) z[muscle_element_->z0() + num_muscles() + i] = l[i];
 }
+namespace {
+// Bitwise equality of n values: an unchanged discrete variable is not touched,
+// because updDiscreteVariable invalidates its stage even for equal values
+// (RunTrial sets the reserves at every tick, mostly to the same zeros).
+bool SameValues(const SimTK::Vector& v, const double* x, int n) {
+  for (int i = 0; i < n; ++i)
+    if (std::memcmp(&v[i], &x[i], sizeof(double)) != 0) return false;
+  return true;
+}
+}  // namespace
+
 void Arm::SetExcitations(SimTK::State& s, const Eigen::VectorXd& u) const {
   MSK_DEMAND(u.size() == num_muscles(), "SetExcitations: one value per muscle");
+  if (SameValues(muscle_element_->excitations(s), u.data(), num_muscles())) return;
   SimTK::Vector& v = muscle_element_->upd_excitations(s);
   for (int i = 0; i < num_muscles(); ++i) v[i] = u[i];
 }
 void Arm::SetReserveTorques(SimTK::State& s, const Vector5d& tau) const {
+  if (SameValues(reserve_element_->torques(s), tau.data(), kNumArmDofs)) return;
   SimTK::Vector& v = reserve_element_->upd_torques(s);
   for (int k = 0; k < 5; ++k) v[k] = tau[k];
 }
@@ -581,7 +617,7 @@ Eigen::MatrixXd Arm::MomentArmsByFiniteDifference(const SimTK::State& s, double 
 std::vector<MuscleDynamics> Arm::MuscleStates(const SimTK::State& s) const {
   const Eigen::VectorXd l = MuscleTendonLengths(s), a = activations(s), lm = fiber_lengths(s);
   std::vector<MuscleDynamics> out;
-  for (int i = 0; i < num_muscles(); ++i) out.push_back(EvaluateMuscle(a[i], lm[i], l[i], params_[i]));
+  for (int i = 0; i < num_muscles(); ++i) out.push_back(EvaluateMuscle(a[i], lm[i], l[i], params_[i], constants_[i]));
   return out;
 }
 

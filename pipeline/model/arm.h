@@ -80,6 +80,7 @@ class Arm {
   std::vector<std::string> coordinate_names() const;
   std::vector<std::string> muscle_names() const;
   const std::vector<ThelenParameters>& muscle_parameters() const { return params_; }
+  const std::vector<ThelenConstants>& muscle_constants() const { return constants_; }  // of muscle_parameters()
   Vector5d range_min() const;  // joint ranges [rad]
   Vector5d range_max() const;
   PegHoleGeometry geometry() const;          // peg and hole solids from the model file
@@ -183,6 +184,7 @@ class Arm {
   ModelSpec spec_;
   ArmOptions options_;
   std::vector<ThelenParameters> params_;
+  std::vector<ThelenConstants> constants_;
   std::vector<MusclePath> paths_;
   std::unique_ptr<class CoupledWrist> wrist_;
   SimTK::Transform X_GH_, X_BP_;

@@ -1,6 +1,7 @@
 #include "pipeline/model/arm_ode.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "pipeline/core/error.h"
@@ -37,18 +38,36 @@ Eigen::VectorXd ArmOde::Pack(const SimTK::State& s) const {
   return y;
 }
 
+// Writes only the groups of y that differ from the state's: updQ/updU/updZ
+// invalidate Simbody's Position/Velocity/Dynamics stage even when nothing
+// changed, so, e.g., the 5 speed columns of the Jacobian keep the Position
+// stage (kinematics, mass properties) and an input-only edit at an unchanged y
+// keeps everything up to Dynamics (docs/model.md §6.3).
 void ArmOde::Unpack(const Eigen::VectorXd& y, SimTK::State* s) const {
-  SimTK::Vector& q = s->updQ();
-  for (int k = 0; k < kNq; ++k) q[k] = y[k];
-  SimTK::Vector& u = s->updU();
-  for (int k = 0; k < kNq; ++k) u[k] = y[kNq + k];
-  SimTK::Vector& z = s->updZ();
-  for (int i = 0; i < 2 * m_; ++i) z[i] = y[2 * kNq + i];
+  // Bitwise, so that a NaN or a signed zero is written as given.
+  const auto differs = [&](const SimTK::Vector& v, int first, int count) {
+    for (int k = 0; k < count; ++k)
+      if (std::memcmp(&v[k], &y[first + k], sizeof(double)) != 0) return true;
+    return false;
+  };
+  if (differs(s->getQ(), 0, kNq)) {
+    SimTK::Vector& q = s->updQ();
+    for (int k = 0; k < kNq; ++k) q[k] = y[k];
+  }
+  if (differs(s->getU(), kNq, kNq)) {
+    SimTK::Vector& u = s->updU();
+    for (int k = 0; k < kNq; ++k) u[k] = y[kNq + k];
+  }
+  if (differs(s->getZ(), 2 * kNq, 2 * m_)) {
+    SimTK::Vector& z = s->updZ();
+    for (int i = 0; i < 2 * m_; ++i) z[i] = y[2 * kNq + i];
+  }
 }
 
 void ArmOde::Realize(double t, const Eigen::VectorXd& y) {
   if (valid_ && t == t_ && y == y_) return;
-  state_.setTime(t);
+  // setTime invalidates the Time stage (and so everything) even for the same t.
+  if (state_.getTime() != t) state_.setTime(t);
   Unpack(y, &state_);
   valid_ = false;
   arm_.system().realize(state_, SimTK::Stage::Acceleration);
@@ -133,15 +152,16 @@ void ArmOde::Jacobian(double t, const Eigen::VectorXd& y, const Eigen::VectorXd&
     const Eigen::VectorXd u = arm_.excitations(state_);
     for (int i = 0; i < m_; ++i) {
       const ThelenParameters& p = arm_.muscle_parameters()[i];
+      const ThelenConstants& pc = arm_.muscle_constants()[i];
       const int ia = 2 * kNq + i, il = 2 * kNq + m_ + i;
       const double a = y[ia], l = y[il];
       const double da = kSqrtEps * std::max(std::abs(a), scale[ia]);
       const double dl = kSqrtEps * std::max(std::abs(l), scale[il]);
       J->coeffRef(ia, ia) = (ActivationDerivative(u[i], a + da, p) - ActivationDerivative(u[i], a, p)) / da;
       try {
-        const MuscleDynamics m0 = EvaluateMuscle(a, l, lmt[i], p);
-        const MuscleDynamics ma = EvaluateMuscle(a + da, l, lmt[i], p);
-        const MuscleDynamics ml = EvaluateMuscle(a, l + dl, lmt[i], p);
+        const MuscleDynamics m0 = EvaluateMuscle(a, l, lmt[i], p, pc);
+        const MuscleDynamics ma = EvaluateMuscle(a + da, l, lmt[i], p, pc);
+        const MuscleDynamics ml = EvaluateMuscle(a, l + dl, lmt[i], p, pc);
         J->coeffRef(il, ia) = (ma.fiber_velocity - m0.fiber_velocity) / da;
         J->coeffRef(il, il) = (ml.fiber_velocity - m0.fiber_velocity) / dl;
         if (muscles_apply) {

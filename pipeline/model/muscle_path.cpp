@@ -109,6 +109,16 @@ MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSp
 
 PathGeometry MusclePath::Evaluate(const FramePoses& X) const {
   PathGeometry g;
+  Evaluate(X, &g);
+  return g;
+}
+
+void MusclePath::Evaluate(const FramePoses& X, PathGeometry* out) const {
+  PathGeometry& g = *out;
+  g.length = 0;
+  g.degenerate = false;
+  g.nodes.clear();
+  g.straight.clear();
   g.wrap_angle.assign(num_wraps_, 0.0);
   g.nodes.reserve(points_.size() + 2 * num_wraps_);
   g.straight.reserve(points_.size() + 2 * num_wraps_);
@@ -141,7 +151,6 @@ PathGeometry MusclePath::Evaluate(const FramePoses& X) const {
     g.length += r.length;
     prev = next;
   }
-  return g;
 }
 
 }  // namespace msk

@@ -60,6 +60,9 @@ class MusclePath {
  public:
   MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSpec>& surfaces);
   PathGeometry Evaluate(const FramePoses& poses) const;
+  // The same into *g, reusing its buffers (no allocation once they have grown:
+  // the muscle force element evaluates 16 paths per realisation).
+  void Evaluate(const FramePoses& poses, PathGeometry* g) const;
   int num_points() const { return static_cast<int>(points_.size()); }
 
  private:

@@ -106,6 +106,41 @@ double ClampActivation(double a, const ThelenParameters& p) {
   return std::min(1.0, std::max(p.minimum_activation, a));
 }
 
+// The curves with the constants of p precomputed (ThelenConstants); the
+// public functions below call these with ThelenConstants(p).
+double PennationAngleWith(double l, const ThelenParameters& p, const ThelenConstants& c) {
+  // As MuscleFixedWidthPennationModel::calcPennationAngle (with our l_min).
+  if (!(p.pennation_angle_at_optimal > 0.0)) return 0.0;
+  if (!(l > c.min_fiber_length)) return p.maximum_pennation_angle;
+  const double s = c.height / l;
+  return (s < c.sin_max_pennation) ? std::asin(s) : p.maximum_pennation_angle;
+}
+
+double PassiveForceLengthWith(double ln, const ThelenParameters& p, const ThelenConstants& c) {
+  if (!(ln > 1.0)) return 0.0;
+  return std::expm1(p.kshape_passive * (ln - 1.0) / p.fmax_muscle_strain) / c.passive_scale;
+}
+
+double PassiveForceLengthDerivativeWith(double ln, const ThelenParameters& p, const ThelenConstants& c) {
+  if (!(ln > 1.0)) return 0.0;
+  const double k = p.kshape_passive / p.fmax_muscle_strain;
+  return k * std::exp(k * (ln - 1.0)) / c.passive_scale;
+}
+
+double TendonForceStrainWith(double eps, const ThelenConstants& c) {
+  const double etoe = c.toe_strain;
+  if (eps > etoe) return c.linear_stiffness * (eps - etoe) + kThelenToeForce;
+  if (eps > 0.0) return c.toe_scale * std::expm1(kThelenToeShape * eps / etoe);
+  return 0.0;
+}
+
+double TendonForceStrainDerivativeWith(double eps, const ThelenConstants& c) {
+  const double etoe = c.toe_strain;
+  if (eps > etoe) return c.linear_stiffness;
+  if (eps > 0.0) return c.toe_scale * (kThelenToeShape / etoe) * std::exp(kThelenToeShape * eps / etoe);
+  return 0.0;
+}
+
 // Geometry of the constant-thickness pennation model at fiber length l (l >= l_min).
 struct Pennation {
   double phi = 0, cos_phi = 1, sin_phi = 0;
@@ -114,15 +149,15 @@ struct Pennation {
   bool regular = false;   // φ = asin(h/l) (not 0, not clamped at α_max)
 };
 
-Pennation PennationAt(double l, const ThelenParameters& p) {
+Pennation PennationAt(double l, const ThelenParameters& p, const ThelenConstants& c) {
   Pennation g;
-  g.phi = PennationAngle(l, p);
+  g.phi = PennationAngleWith(l, p, c);
   g.cos_phi = std::cos(g.phi);
   g.sin_phi = std::sin(g.phi);
-  const double h = p.parallelogram_height();
+  const double h = c.height;
   // At l = l_min itself the derivatives are the one-sided ones from above (the
   // only direction the clamped fiber may move), so l_min counts as regular.
-  g.regular = p.pennation_angle_at_optimal > 0.0 && l >= p.minimum_fiber_length();
+  g.regular = p.pennation_angle_at_optimal > 0.0 && l >= c.min_fiber_length;
   if (g.regular) {
     // cos φ = sqrt(1 − h²/l²); l cos φ = sqrt(l² − h²) so d(l cos φ)/dl = 1/cos φ.
     g.dcos_dl = h * h / (l * l * l * g.cos_phi);
@@ -155,12 +190,13 @@ EquilibriumPoint EvaluateEquilibrium(double a, double l, double mt_length, doubl
                                      const ThelenParameters& p, FiberVelocityAssumption va) {
   const double f0 = p.max_isometric_force, lopt = p.optimal_fiber_length;
   const double ls = p.tendon_slack_length;
-  const Pennation g = PennationAt(l, p);
+  const ThelenConstants c(p);
+  const Pennation g = PennationAt(l, p, c);
   const double ln = l / lopt;
   const double eps = (mt_length - l * g.cos_phi) / ls - 1.0;
   const double fl = ActiveForceLength(ln, p), dfl = ActiveForceLengthDerivative(ln, p);
-  const double fpe = PassiveForceLength(ln, p), dfpe = PassiveForceLengthDerivative(ln, p);
-  const double fse = TendonForceStrain(eps, p), dfse = TendonForceStrainDerivative(eps, p);
+  const double fpe = PassiveForceLengthWith(ln, p, c), dfpe = PassiveForceLengthDerivativeWith(ln, p, c);
+  const double fse = TendonForceStrainWith(eps, c), dfse = TendonForceStrainDerivativeWith(eps, c);
   const double kt = f0 * dfse / ls;  // tendon stiffness [N/m]
 
   EquilibriumPoint e;
@@ -171,10 +207,10 @@ EquilibriumPoint EvaluateEquilibrium(double a, double l, double mt_length, doubl
     // with f_PE's slope at l̃ = 1 and with the pennation clamp at l_min) it is
     // continuous in l, so the residual is too and the bracketed solve converges.
     auto along_tendon = [&](double x, double* lat) {
-      const double cx = std::cos(PennationAngle(x, p));
+      const double cx = std::cos(PennationAngleWith(x, p, c));
       const double xn = x / lopt;
       *lat = x * cx;
-      return f0 * (a * ActiveForceLength(xn, p) + PassiveForceLength(xn, p)) * cx;
+      return f0 * (a * ActiveForceLength(xn, p) + PassiveForceLengthWith(xn, p, c)) * cx;
     };
     const double d = 1e-3 * lopt;  // l >= l_min >= 0.01·l_opt, so l − d > 0
     double lat_p = 0, lat_m = 0;
@@ -253,6 +289,15 @@ double ThelenParameters::tendon_linear_stiffness() const {
   return (1.0 - kThelenToeForce) / (fmax_tendon_strain - tendon_toe_strain());
 }
 
+ThelenConstants::ThelenConstants(const ThelenParameters& p)
+    : height(p.parallelogram_height()),
+      min_fiber_length(p.minimum_fiber_length()),
+      sin_max_pennation(std::sin(p.maximum_pennation_angle)),
+      toe_strain(p.tendon_toe_strain()),
+      linear_stiffness(p.tendon_linear_stiffness()),
+      toe_scale(kThelenToeForce / std::expm1(kThelenToeShape)),
+      passive_scale(std::expm1(p.kshape_passive)) {}
+
 // ------------------------------------------------------------ activation
 double ActivationTimeConstant(double excitation, double activation, const ThelenParameters& p) {
   const double u = ClampActivation(excitation, p);
@@ -279,35 +324,19 @@ double ActiveForceLengthDerivative(double ln, const ThelenParameters& p) {
 }
 
 double PassiveForceLength(double ln, const ThelenParameters& p) {
-  if (!(ln > 1.0)) return 0.0;
-  return std::expm1(p.kshape_passive * (ln - 1.0) / p.fmax_muscle_strain) /
-         std::expm1(p.kshape_passive);
+  return PassiveForceLengthWith(ln, p, ThelenConstants(p));
 }
 
 double PassiveForceLengthDerivative(double ln, const ThelenParameters& p) {
-  if (!(ln > 1.0)) return 0.0;
-  const double k = p.kshape_passive / p.fmax_muscle_strain;
-  return k * std::exp(k * (ln - 1.0)) / std::expm1(p.kshape_passive);
+  return PassiveForceLengthDerivativeWith(ln, p, ThelenConstants(p));
 }
 
 double TendonForceStrain(double eps, const ThelenParameters& p) {
-  const double etoe = p.tendon_toe_strain();
-  if (eps > etoe) return p.tendon_linear_stiffness() * (eps - etoe) + kThelenToeForce;
-  if (eps > 0.0) {
-    return kThelenToeForce / std::expm1(kThelenToeShape) *
-           std::expm1(kThelenToeShape * eps / etoe);
-  }
-  return 0.0;
+  return TendonForceStrainWith(eps, ThelenConstants(p));
 }
 
 double TendonForceStrainDerivative(double eps, const ThelenParameters& p) {
-  const double etoe = p.tendon_toe_strain();
-  if (eps > etoe) return p.tendon_linear_stiffness();
-  if (eps > 0.0) {
-    return kThelenToeForce / std::expm1(kThelenToeShape) * (kThelenToeShape / etoe) *
-           std::exp(kThelenToeShape * eps / etoe);
-  }
-  return 0.0;
+  return TendonForceStrainDerivativeWith(eps, ThelenConstants(p));
 }
 
 double TendonStrainFromForce(double f, const ThelenParameters& p) {
@@ -345,28 +374,29 @@ double ForceVelocityDerivative(double a, double vn, const ThelenParameters& p) {
 
 // ------------------------------------------------------------ pennation
 double PennationAngle(double l, const ThelenParameters& p) {
-  // As MuscleFixedWidthPennationModel::calcPennationAngle (with our l_min).
-  if (!(p.pennation_angle_at_optimal > 0.0)) return 0.0;
-  if (!(l > p.minimum_fiber_length())) return p.maximum_pennation_angle;
-  const double s = p.parallelogram_height() / l;
-  return (s < std::sin(p.maximum_pennation_angle)) ? std::asin(s) : p.maximum_pennation_angle;
+  return PennationAngleWith(l, p, ThelenConstants(p));
 }
 
 // ------------------------------------------------------------ equilibrium state
 MuscleDynamics EvaluateMuscle(double activation, double fiber_length, double mt_length,
                               const ThelenParameters& p) {
+  return EvaluateMuscle(activation, fiber_length, mt_length, p, ThelenConstants(p));
+}
+
+MuscleDynamics EvaluateMuscle(double activation, double fiber_length, double mt_length,
+                              const ThelenParameters& p, const ThelenConstants& c) {
   RequireFinite(activation, "activation", "EvaluateMuscle", p);
   RequireFinite(fiber_length, "fiber length", "EvaluateMuscle", p);
   RequireFinite(mt_length, "musculotendon length", "EvaluateMuscle", p);
 
   const double f0 = p.max_isometric_force, lopt = p.optimal_fiber_length;
-  const double ls = p.tendon_slack_length, lmin = p.minimum_fiber_length();
+  const double ls = p.tendon_slack_length, lmin = c.min_fiber_length;
   MuscleDynamics m;
   m.activation = ClampActivation(activation, p);
   m.fiber_length = std::max(fiber_length, lmin);
   m.norm_fiber_length = m.fiber_length / lopt;
 
-  const Pennation g = PennationAt(m.fiber_length, p);
+  const Pennation g = PennationAt(m.fiber_length, p, c);
   m.pennation_angle = g.phi;
   m.cos_pennation = g.cos_phi;
   m.fiber_length_along_tendon = m.fiber_length * g.cos_phi;
@@ -375,10 +405,10 @@ MuscleDynamics EvaluateMuscle(double activation, double fiber_length, double mt_
 
   const double a = m.activation, ln = m.norm_fiber_length;
   m.active_force_length = ActiveForceLength(ln, p);
-  m.passive_force_length = PassiveForceLength(ln, p);
-  m.norm_tendon_force = TendonForceStrain(m.tendon_strain, p);
+  m.passive_force_length = PassiveForceLengthWith(ln, p, c);
+  m.norm_tendon_force = TendonForceStrainWith(m.tendon_strain, c);
   m.tendon_force = f0 * m.norm_tendon_force;
-  m.tendon_stiffness = f0 * TendonForceStrainDerivative(m.tendon_strain, p) / ls;
+  m.tendon_stiffness = f0 * TendonForceStrainDerivativeWith(m.tendon_strain, c) / ls;
 
   const double afl = a * m.active_force_length;
   if (!(afl > 1e-200)) {
@@ -412,7 +442,7 @@ MuscleDynamics EvaluateMuscle(double activation, double fiber_length, double mt_
 
   const double dfm = f0 *
                      (a * m.force_velocity * ActiveForceLengthDerivative(ln, p) +
-                      PassiveForceLengthDerivative(ln, p)) /
+                      PassiveForceLengthDerivativeWith(ln, p, c)) /
                      lopt;
   m.fiber_stiffness_along_tendon = (dfm * g.cos_phi + m.fiber_force * g.dcos_dl) / g.dlat_dl;
   const double ksum = m.fiber_stiffness_along_tendon + m.tendon_stiffness;

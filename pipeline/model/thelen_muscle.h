@@ -75,6 +75,22 @@ struct ThelenParameters {
   double tendon_linear_stiffness() const;
 };
 
+// Constants derived from one parameter set: the sines and exponentials of
+// parameters that the curves below use. Computing them once per muscle (the
+// Arm does) instead of in every call removes ~10 sin/exp per EvaluateMuscle;
+// the values are the same bits as the inline expressions. Stale once p changes.
+struct ThelenConstants {
+  ThelenConstants() = default;
+  explicit ThelenConstants(const ThelenParameters& p);
+  double height = 0;             // h = l_opt·sin α0 [m]
+  double min_fiber_length = 0;   // l_min [m]
+  double sin_max_pennation = 0;  // sin α_max [-]
+  double toe_strain = 0;         // ε_toe [-]
+  double linear_stiffness = 0;   // k_lin [-]
+  double toe_scale = 0;          // F_toe/(e^k_toe − 1) [-]
+  double passive_scale = 0;      // e^k_PE − 1 [-]
+};
+
 // ------------------------------------------------------------ activation
 // Eq. 1–2: ȧ = (u − a)/τ, τ = τ_act(0.5 + 1.5a) if u > a, else τ_deact/(0.5 + 1.5a).
 // Clamping: a is clamped to [a_min, 1] exactly as OpenSim 4's
@@ -170,6 +186,9 @@ struct MuscleDynamics {
 // a·f_L underflows (l̃ beyond ≈ 19, a broken state).
 MuscleDynamics EvaluateMuscle(double activation, double fiber_length, double mt_length,
                               const ThelenParameters& p);
+// The same with the constants of p computed beforehand (c = ThelenConstants(p)).
+MuscleDynamics EvaluateMuscle(double activation, double fiber_length, double mt_length,
+                              const ThelenParameters& p, const ThelenConstants& c);
 
 // ------------------------------------------------------------ initial equilibrium
 // Which fiber velocity the initial equilibrium assumes.

@@ -1,10 +1,13 @@
 // ArmOde (pipeline/model/arm_ode.h): the packed state round-trips, the
 // derivative is Simbody's, and the structured Jacobian (closed-form muscle
 // columns) equals central finite differences of the whole right-hand side,
-// in free motion and with the peg in contact.
+// in free motion and with the peg in contact; evaluations that reuse Simbody's
+// cached stages (input-only edits, speed-only changes) give the bits of a full
+// evaluation.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "pipeline/model/arm_integrator.h"
 #include "pipeline/model/arm_ode.h"
@@ -138,6 +141,89 @@ TEST(ArmOde, StructuredJacobianMatchesFiniteDifferencesInContact) {
   integ.StepTo(0.04);
   ASSERT_TRUE(arm.Contact(integ.state()).touching);
   ExpectJacobiansAgree(integ.state(), 2e-4);
+}
+
+// ---- partial re-realisation (ArmOde::Unpack touches only what changed; an
+// excitation edit invalidates only the Acceleration stage): every result must be
+// bit-identical to a full evaluation on a fresh copy of the state.
+
+// f at (t, y) by a fresh ArmOde on a copy of `s` with every cache cleared.
+Eigen::VectorXd FreshDerivative(const SimTK::State& s, double t, const Eigen::VectorXd& y) {
+  SimTK::State w = s;
+  w.invalidateAll(SimTK::Stage::Instance);
+  ArmOde fresh(TheArm(), w);
+  Eigen::VectorXd f;
+  fresh.Derivative(t, y, &f);
+  return f;
+}
+
+void ExpectBitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (int i = 0; i < a.size(); ++i) EXPECT_EQ(std::memcmp(&a[i], &b[i], sizeof(double)), 0) << "component " << i;
+}
+
+// In contact, 40 ms from the insertion posture, as the integrator leaves it.
+struct InContact {
+  InContact() : integ(TheArm(), Start(TheArm(), 0.05)) {
+    integ.StepTo(0.04);
+    EXPECT_TRUE(TheArm().Contact(integ.state()).touching);
+  }
+  ArmIntegrator integ;
+};
+
+TEST(ArmOde, ExcitationEditKeepsTheForcesAndGivesTheFullEvaluationsBits) {
+  const Arm& arm = TheArm();
+  const int nm = arm.num_muscles();
+  InContact c;
+  ArmOde ode(arm, c.integ.state());
+  const double t = c.integ.time();
+  const Eigen::VectorXd y = ode.Pack(c.integ.state());
+  Eigen::VectorXd f0, f1;
+  ode.Derivative(t, y, &f0);
+  Eigen::VectorXd u(nm);
+  for (int i = 0; i < nm; ++i) u[i] = 0.02 + 0.05 * i;  // some above, some below a
+  arm.SetExcitations(ode.state(), u);
+  ode.Invalidate();
+  // Only ȧ depends on u: the forces (Dynamics stage) stay cached.
+  EXPECT_EQ(ode.state().getSystemStage(), SimTK::Stage::Dynamics);
+  ode.Derivative(t, y, &f1);
+  ExpectBitIdentical(f1, FreshDerivative(ode.state(), t, y));
+  EXPECT_EQ(f1.head(10), f0.head(10));
+  EXPECT_EQ(f1.tail(nm), f0.tail(nm));
+  EXPECT_NE(f1.segment(10, nm), f0.segment(10, nm));
+}
+
+TEST(ArmOde, ReserveOrStateEditFallsBackToAFullEvaluation) {
+  const Arm& arm = TheArm();
+  InContact c;
+  ArmOde ode(arm, c.integ.state());
+  const double t = c.integ.time();
+  const Eigen::VectorXd y = ode.Pack(c.integ.state());
+  Eigen::VectorXd f0, f1, f2;
+  ode.Derivative(t, y, &f0);
+  // Setting the same reserves again changes nothing and invalidates nothing.
+  arm.SetReserveTorques(ode.state(), arm.reserve_torques(ode.state()));
+  EXPECT_EQ(ode.state().getSystemStage(), SimTK::Stage::Acceleration);
+  // New reserves: the forces are recomputed.
+  Vector5d tau;
+  tau << 0.1, -0.2, 0.05, 0.01, -0.02;
+  arm.SetReserveTorques(ode.state(), tau);
+  ode.Invalidate();
+  EXPECT_LT(ode.state().getSystemStage(), SimTK::Stage::Dynamics);
+  ode.Derivative(t, y, &f1);
+  ExpectBitIdentical(f1, FreshDerivative(ode.state(), t, y));
+  EXPECT_NE(f1.segment(5, 5), f0.segment(5, 5));
+  // A new q̇ only (a speed column of the Jacobian): positions stay cached.
+  Eigen::VectorXd yu = y;
+  yu[7] += 1e-3;
+  ode.Derivative(t, yu, &f2);
+  ExpectBitIdentical(f2, FreshDerivative(ode.state(), t, yu));
+  // Back to y, then a new q: everything is recomputed.
+  Eigen::VectorXd yq = y;
+  yq[1] += 1e-5;
+  ode.Derivative(t, y, &f1);
+  ode.Derivative(t, yq, &f2);
+  ExpectBitIdentical(f2, FreshDerivative(ode.state(), t, yq));
 }
 
 }  // namespace
