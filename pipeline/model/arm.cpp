@@ -260,7 +260,8 @@ Arm::Arm(ModelSpec spec, const ArmOptions& options) : spec_(std::move(spec)), op
   }
   {
     SimTK::Body::Rigid hand(HandWithPeg(spec_.bodies[3], spec_.peg, X_BP_));
-    SimTK::MobilizedBody::Custom mobod(parent, new CoupledWristMobilizer(matter, *wrist_),
+    wrist_mobilizer_ = new CoupledWristMobilizer(matter, *wrist_);  // owned by the mobilized body
+    SimTK::MobilizedBody::Custom mobod(parent, wrist_mobilizer_,
                                        Transform(Rotation(), ToVec3(spec_.wrist.origin_in_radius)), hand, Transform());
     mobod_[3] = mobod.getMobilizedBodyIndex();
   }
@@ -286,6 +287,8 @@ Arm::Arm(ModelSpec spec, const ArmOptions& options) : spec_(std::move(spec)), op
   for (int i = 0; i < 3; ++i)
     MSK_DEMAND(matter.getMobilizedBody(mobod_[i]).getFirstUIndex(s) == SimTK::UIndex(i), "coordinate order");
   MSK_DEMAND(matter.getMobilizedBody(mobod_[3]).getFirstUIndex(s) == SimTK::UIndex(3), "coordinate order");
+  wrist_mobilizer_->SetStateIndices(matter.getMobilizedBody(mobod_[3]).getFirstQIndex(s),
+                                    matter.getMobilizedBody(mobod_[3]).getFirstUIndex(s));
 }
 
 Arm::~Arm() = default;

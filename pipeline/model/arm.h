@@ -187,6 +187,7 @@ class Arm {
   std::vector<ThelenConstants> constants_;
   std::vector<MusclePath> paths_;
   std::unique_ptr<class CoupledWrist> wrist_;
+  class CoupledWristMobilizer* wrist_mobilizer_ = nullptr;  // owned by the System
   SimTK::Transform X_GH_, X_BP_;
   std::unique_ptr<SimTK::MultibodySystem> system_;
   SimTK::SimbodyMatterSubsystem* matter_ = nullptr;

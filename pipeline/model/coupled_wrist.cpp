@@ -104,20 +104,50 @@ CoupledWrist::HDotColumns CoupledWrist::ComputeHDot(double dev, double flex, dou
 CoupledWristMobilizer::CoupledWristMobilizer(SimTK::SimbodyMatterSubsystem& matter, const CoupledWrist& wrist)
     : Implementation(matter, 2, 2, 0), wrist_(wrist) {}
 
+void CoupledWristMobilizer::SetStateIndices(int first_q, int first_u) {
+  first_q_ = first_q;
+  first_u_ = first_u;
+}
+
+// getQ(s)/getU(s) return new Vectors (two heap allocations per call, and
+// Simbody calls these operators several times per realisation): read the pair
+// from the State's q or u (`all`) at `first`, or from mine() while first < 0.
+namespace {
+template <class Mine>
+void ReadPair(const SimTK::Vector& all, int first, const Mine& mine, double out[2]) {
+  if (first < 0) {
+    const SimTK::Vector v = mine();
+    out[0] = v[0], out[1] = v[1];
+    return;
+  }
+  out[0] = all[first], out[1] = all[first + 1];
+}
+}  // namespace
+
+void CoupledWristMobilizer::ReadQ(const SimTK::State& s, double q[2]) const {
+  ReadPair(s.getQ(), first_q_, [&] { return getQ(s); }, q);
+}
+
+void CoupledWristMobilizer::ReadU(const SimTK::State& s, double u[2]) const {
+  ReadPair(s.getU(), first_u_, [&] { return getU(s); }, u);
+}
+
 SimTK::Transform CoupledWristMobilizer::calcMobilizerTransformFromQ(const SimTK::State&, int nq,
                                                                     const SimTK::Real* q) const {
   return wrist_.Evaluate(q[0], q[1]).X_FM;
 }
 
 SimTK::SpatialVec CoupledWristMobilizer::multiplyByHMatrix(const SimTK::State& s, int nu, const SimTK::Real* u) const {
-  const SimTK::Vector q = getQ(s);
+  double q[2];
+  ReadQ(s, q);
   const auto k = wrist_.Evaluate(q[0], q[1]);
   return k.H_dev * u[0] + k.H_flex * u[1];
 }
 
 void CoupledWristMobilizer::multiplyByHTranspose(const SimTK::State& s, const SimTK::SpatialVec& F, int nu,
                                                  SimTK::Real* f) const {
-  const SimTK::Vector q = getQ(s);
+  double q[2];
+  ReadQ(s, q);
   const auto k = wrist_.Evaluate(q[0], q[1]);
   f[0] = ~k.H_dev[0] * F[0] + ~k.H_dev[1] * F[1];
   f[1] = ~k.H_flex[0] * F[0] + ~k.H_flex[1] * F[1];
@@ -125,14 +155,18 @@ void CoupledWristMobilizer::multiplyByHTranspose(const SimTK::State& s, const Si
 
 SimTK::SpatialVec CoupledWristMobilizer::multiplyByHDotMatrix(const SimTK::State& s, int nu,
                                                               const SimTK::Real* u) const {
-  const SimTK::Vector q = getQ(s), qd = getU(s);
+  double q[2], qd[2];
+  ReadQ(s, q);
+  ReadU(s, qd);
   const auto hd = wrist_.EvaluateHDot(q[0], q[1], qd[0], qd[1]);
   return hd.dev * u[0] + hd.flex * u[1];
 }
 
 void CoupledWristMobilizer::multiplyByHDotTranspose(const SimTK::State& s, const SimTK::SpatialVec& F, int nu,
                                                     SimTK::Real* f) const {
-  const SimTK::Vector q = getQ(s), qd = getU(s);
+  double q[2], qd[2];
+  ReadQ(s, q);
+  ReadU(s, qd);
   const auto hd = wrist_.EvaluateHDot(q[0], q[1], qd[0], qd[1]);
   f[0] = ~hd.dev[0] * F[0] + ~hd.dev[1] * F[1];
   f[1] = ~hd.flex[0] * F[0] + ~hd.flex[1] * F[1];

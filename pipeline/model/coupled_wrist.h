@@ -66,9 +66,15 @@ class CoupledWristMobilizer : public SimTK::MobilizedBody::Custom::Implementatio
   void multiplyByHTranspose(const SimTK::State& s, const SimTK::SpatialVec& F, int nu, SimTK::Real* f) const override;
   SimTK::SpatialVec multiplyByHDotMatrix(const SimTK::State& s, int nu, const SimTK::Real* u) const override;
   void multiplyByHDotTranspose(const SimTK::State& s, const SimTK::SpatialVec& F, int nu, SimTK::Real* f) const override;
+  // Where this mobilizer's (dev, flex) sit in the State's q and u (the owner
+  // sets them after realizeTopology); until then they are read by getQ/getU.
+  void SetStateIndices(int first_q, int first_u);
 
  private:
+  void ReadQ(const SimTK::State& s, double q[2]) const;
+  void ReadU(const SimTK::State& s, double u[2]) const;
   CoupledWrist wrist_;
+  int first_q_ = -1, first_u_ = -1;
 };
 
 }  // namespace msk
