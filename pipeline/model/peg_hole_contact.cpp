@@ -35,33 +35,40 @@ PegPose PegHoleContact::Pose(const SimTK::State& state) const {
   return PoseFromRotation(R, p);
 }
 
-std::vector<ContactPoint> PegHoleContact::Compute(const SimTK::State& state,
-                                                  std::vector<SimTK::Vec3>* stations_B) const {
+void PegHoleContact::realizeTopology(SimTK::State& state) const {
+  contacts_cache_ = state.allocateCacheEntry(subsystem_, SimTK::Stage::Position, new SimTK::Value<ContactSet>());
+}
+
+void PegHoleContact::realizePosition(const SimTK::State& state) const {
+  ContactSet& set = SimTK::Value<ContactSet>::updDowncast(state.updCacheEntry(subsystem_, contacts_cache_)).upd();
   Eigen::Matrix3d R_HP;
   Eigen::Vector3d p_H;
   PegInHole(state, &R_HP, &p_H);
-  std::vector<ContactPoint> contacts = FindPegHoleContacts(geometry_, params_, R_HP, p_H);
+  set.contacts = FindPegHoleContacts(geometry_, params_, R_HP, p_H);
   const SimTK::Transform& X_GB = body_.getBodyTransform(state);
-  stations_B->clear();
-  for (ContactPoint& c : contacts) {
-    const SimTK::Vec3 point_G = X_GH_ * ToSimTK(c.point);
-    const SimTK::Vec3 station_B = ~X_GB * point_G;
-    const SimTK::Vec3 v_G = body_.findStationVelocityInGround(state, station_B);
-    const Eigen::Vector3d v_H = ToEigen(~X_GH_.R() * v_G);  // hole is fixed in Ground
-    ContactForce(params_, v_H, &c);
-    stations_B->push_back(station_B);
-  }
-  return contacts;
+  set.stations_B.clear();
+  for (const ContactPoint& c : set.contacts) set.stations_B.push_back(~X_GB * (X_GH_ * ToSimTK(c.point)));
+}
+
+const PegHoleContact::ContactSet& PegHoleContact::Contacts(const SimTK::State& state) const {
+  return SimTK::Value<ContactSet>::downcast(state.getCacheEntry(subsystem_, contacts_cache_)).get();
+}
+
+void PegHoleContact::AddForce(const SimTK::State& state, const SimTK::Vec3& station_B, ContactPoint* c) const {
+  const SimTK::Vec3 v_G = body_.findStationVelocityInGround(state, station_B);
+  const Eigen::Vector3d v_H = ToEigen(~X_GH_.R() * v_G);  // hole is fixed in Ground
+  ContactForce(params_, v_H, c);
 }
 
 void PegHoleContact::calcForce(const SimTK::State& state,
                                SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                                SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
-  std::vector<SimTK::Vec3> stations;
-  const std::vector<ContactPoint> contacts = Compute(state, &stations);
-  for (size_t i = 0; i < contacts.size(); ++i) {
-    const SimTK::Vec3 f_G = X_GH_.R() * ToSimTK(contacts[i].force);
-    body_.applyForceToBodyPoint(state, stations[i], f_G, body_forces);
+  const ContactSet& set = Contacts(state);
+  for (size_t i = 0; i < set.contacts.size(); ++i) {
+    ContactPoint c = set.contacts[i];
+    AddForce(state, set.stations_B[i], &c);
+    const SimTK::Vec3 f_G = X_GH_.R() * ToSimTK(c.force);
+    body_.applyForceToBodyPoint(state, set.stations_B[i], f_G, body_forces);
   }
 }
 
@@ -77,8 +84,9 @@ SimTK::Real PegHoleContact::calcPotentialEnergy(const SimTK::State& state) const
 
 ContactReport PegHoleContact::Evaluate(const SimTK::State& state) const {
   ContactReport rep;
-  std::vector<SimTK::Vec3> stations;
-  rep.contacts = Compute(state, &stations);
+  const ContactSet& set = Contacts(state);
+  rep.contacts = set.contacts;
+  for (size_t i = 0; i < rep.contacts.size(); ++i) AddForce(state, set.stations_B[i], &rep.contacts[i]);
   rep.pose = Pose(state);
   const Eigen::Vector3d origin(rep.pose.x, rep.pose.y, rep.pose.z);
   for (const ContactPoint& c : rep.contacts) {
@@ -97,6 +105,7 @@ PegHoleContact* AddPegHoleContact(SimTK::GeneralForceSubsystem& forces,
                                   const PegHoleGeometry& geometry,
                                   const ContactParameters& params) {
   auto* impl = new PegHoleContact(peg_body, X_BP, X_GH, geometry, params);
+  impl->subsystem_ = forces.getMySubsystemIndex();
   SimTK::Force::Custom(forces, impl);  // the force element takes ownership
   return impl;
 }

@@ -51,6 +51,11 @@ class PegHoleContact : public SimTK::Force::Custom::Implementation {
   // (the dissipative and friction parts are not potential).
   SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
   bool dependsOnlyOnPositions() const override { return false; }
+  // The contact set depends on the pose only: found at the Position stage
+  // (cached in the State), so a change of the speeds alone (the speed columns
+  // of a finite-difference Jacobian) reuses it.
+  void realizeTopology(SimTK::State& state) const override;
+  void realizePosition(const SimTK::State& state) const override;
 
   const PegHoleGeometry& geometry() const { return geometry_; }
   const ContactParameters& params() const { return params_; }
@@ -58,14 +63,24 @@ class PegHoleContact : public SimTK::Force::Custom::Implementation {
  private:
   // Pose of P in H from the state (realised to Position).
   void PegInHole(const SimTK::State& state, Eigen::Matrix3d* R_HP, Eigen::Vector3d* p_H) const;
-  // Contacts with forces; fills the station of each contact point in B.
-  std::vector<ContactPoint> Compute(const SimTK::State& state,
-                                    std::vector<SimTK::Vec3>* stations_B) const;
+  // The contacts (without forces) and the station of each in B.
+  struct ContactSet {
+    std::vector<ContactPoint> contacts;
+    std::vector<SimTK::Vec3> stations_B;
+  };
+  const ContactSet& Contacts(const SimTK::State& state) const;
+  // c with its force filled in; station_B: its station in B.
+  void AddForce(const SimTK::State& state, const SimTK::Vec3& station_B, ContactPoint* c) const;
+  friend PegHoleContact* AddPegHoleContact(SimTK::GeneralForceSubsystem&, const SimTK::MobilizedBody&,
+                                           const SimTK::Transform&, const SimTK::Transform&,
+                                           const PegHoleGeometry&, const ContactParameters&);
 
   SimTK::MobilizedBody body_;
   SimTK::Transform X_BP_, X_GH_;
   PegHoleGeometry geometry_;
   ContactParameters params_;
+  SimTK::SubsystemIndex subsystem_;  // of the force subsystem (set by AddPegHoleContact)
+  mutable SimTK::CacheEntryIndex contacts_cache_;
 };
 
 // Creates the Force::Custom element in `forces` and returns its implementation.
