@@ -166,10 +166,17 @@ void AddDeepPenetrationFallback(const Frame& f, const PegHoleGeometry& g, double
   // exactly as before, so the result is the same. (The 64 hypot/norm per
   // evaluation were 3 % of an arm evaluation in contact.)
   constexpr double kMargin = 1e-9;
+  // The whole rim lies within r of the peg's centre p (ex, ey orthonormal), so
+  // no rim sample can beat the initial depth (best.depth only grows) when p is
+  // within r of the axis region the tests reject: always so in the bore.
+  const double reach0 = R + best.depth;
+  const double slack = kMargin * (f.r + std::abs(f.p.z()));
+  const bool rim_can_win = f.p.z() - f.r < -best.depth + slack &&
+                           std::hypot(f.p.x(), f.p.y()) + f.r > reach0 * (1 - kMargin);
   for (int i = 0; i < kSamples; ++i) {
     const Eigen::Vector3d P = f.p + f.r * (circle.c[i] * f.ex + circle.s[i] * f.ey);
     const double reach = R + best.depth;  // rho - R > best.depth needs rho > reach
-    if (-P.z() > best.depth && P.head<2>().squaredNorm() > reach * reach * (1 - kMargin)) {
+    if (rim_can_win && -P.z() > best.depth && P.head<2>().squaredNorm() > reach * reach * (1 - kMargin)) {
       const double rho = Rho(P);
       if (P.z() < 0 && rho > R && rho < g.top_face_radius) {
         const double d = std::min(-P.z(), rho - R);
