@@ -29,7 +29,8 @@ WrapResult WrapCylinder(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK:
   const double dx = s[0] - p[0], dy = s[1] - p[1];
   const double d2 = std::hypot(dx, dy);
   out.length = (S - P).norm();
-  if (rho_p <= R || rho_s <= R || d2 < 1e-12) return out;  // inside, or along the axis: no wrap
+  out.inside = rho_p <= R || rho_s <= R;
+  if (out.inside || d2 < 1e-12) return out;  // inside, or along the axis: no wrap
   // Signed distance of the axis from the directed planar line P→S (+ = left).
   const double d = Cross2(dx, dy, -p[0], -p[1]) / d2;
   const double sd = sense * d;
@@ -132,12 +133,15 @@ void MusclePath::Evaluate(const FramePoses& X, PathGeometry* out) const {
     r.length = (next - prev).norm();
     if (w.present) {
       const SimTK::Transform X_GS = X[static_cast<int>(w.frame)] * w.pose;
-      r = w.type == WrapType::kCylinder ? WrapCylinder(prev, next, X_GS, w.radius, w.sense)
-                                        : WrapSphere(prev, next, X_GS.p(), w.radius);
-      const SimTK::Vec3 pl = ~X_GS * prev, nl = ~X_GS * next;
-      const double rp = w.type == WrapType::kCylinder ? std::hypot(pl[0], pl[1]) : pl.norm();
-      const double rn = w.type == WrapType::kCylinder ? std::hypot(nl[0], nl[1]) : nl.norm();
-      if (rp <= w.radius || rn <= w.radius) g.degenerate = true;
+      if (w.type == WrapType::kCylinder) {
+        // WrapCylinder computes the same ρ of both ends (same expressions).
+        r = WrapCylinder(prev, next, X_GS, w.radius, w.sense);
+        if (r.inside) g.degenerate = true;
+      } else {
+        r = WrapSphere(prev, next, X_GS.p(), w.radius);
+        const SimTK::Vec3 pl = ~X_GS * prev, nl = ~X_GS * next;
+        if (pl.norm() <= w.radius || nl.norm() <= w.radius) g.degenerate = true;
+      }
     }
     if (r.active) {
       g.straight.push_back(1);

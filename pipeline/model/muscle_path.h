@@ -37,6 +37,7 @@ struct WrapResult {
   SimTK::Vec3 t1, t2;  // tangent points in ground (valid when active)
   double length = 0;   // P → (T1 → T2) → S [m]
   double angle = 0;    // arc angle φ [rad] (0 when inactive)
+  bool inside = false; // WrapCylinder: P or S within the radius (ρ <= R)
 };
 // P, S: segment ends in ground; X_GC: cylinder frame in ground.
 WrapResult WrapCylinder(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Transform& X_GC, double radius,
