@@ -19,26 +19,41 @@ double WrapAngle(double a) {
   return a < 0 ? a + kTwoPi : a;
 }
 
-// Roots of the continuous function df on one turn where it changes sign from
-// `from_sign` to -from_sign (from_sign = +1: maxima of the primitive). Each
-// bracket is refined by the Illinois variant of regula falsi (superlinear,
-// never leaves the bracket) to ~1e-14 rad.
+// The grid is shifted off the angles where symmetric poses put extrema
+// exactly (multiples of pi/4), so an extremum never sits on a sample.
+constexpr double kPhase = 0.3711;
+double GridAngle(int i) { return kPhase + kTwoPi * i / kBracketSamples; }
+// cos and sin of the grid angles, once (the same values as computing them at
+// each call: 50 sincos per contact detection).
+struct BracketGrid {
+  double c[kBracketSamples + 1], s[kBracketSamples + 1];
+  BracketGrid() {
+    for (int i = 0; i <= kBracketSamples; ++i) {
+      c[i] = std::cos(GridAngle(i));
+      s[i] = std::sin(GridAngle(i));
+    }
+  }
+};
+
+// Roots of the continuous function df(cos x, sin x) of the angle x on one turn
+// where it changes sign from `from_sign` to -from_sign (from_sign = +1: maxima
+// of the primitive). Each bracket is refined by the Illinois variant of regula
+// falsi (superlinear, never leaves the bracket) to ~1e-14 rad.
 template <class F>
 std::vector<double> SignChanges(const F& df, int from_sign) {
-  // The grid is shifted off the angles where symmetric poses put extrema
-  // exactly (multiples of pi/4), so an extremum never sits on a sample.
-  constexpr double kPhase = 0.3711;
+  static const BracketGrid grid;
+  const auto at = [&](double x) { return df(std::cos(x), std::sin(x)); };
   std::vector<double> roots;
-  double a = kPhase, fa = df(kPhase);
+  double a = kPhase, fa = df(grid.c[0], grid.s[0]);
   for (int i = 1; i <= kBracketSamples; ++i) {
-    const double b = kPhase + kTwoPi * i / kBracketSamples;
-    const double fb = df(b);
+    const double b = GridAngle(i);
+    const double fb = df(grid.c[i], grid.s[i]);
     if (from_sign * fa > 0 && from_sign * fb <= 0) {
       double lo = a, hi = b, flo = fa, fhi = fb;
       int side = 0;
       for (int k = 0; k < 60 && hi - lo > 1e-14; ++k) {
         const double x = (lo * fhi - hi * flo) / (fhi - flo);
-        const double fx = df(x);
+        const double fx = at(x);
         if (fx == 0) { lo = hi = x; break; }
         if ((fx > 0) == (flo > 0)) {
           lo = x; flo = fx;
@@ -61,23 +76,20 @@ std::vector<double> SignChanges(const F& df, int from_sign) {
 struct Frame {
   Eigen::Vector3d ex, ey, a, p;
   double r;
-  Eigen::Vector3d Rim(double phi) const {
-    return p + r * (std::cos(phi) * ex + std::sin(phi) * ey);
-  }
-  Eigen::Vector3d RimD(double phi) const {
-    return r * (-std::sin(phi) * ex + std::cos(phi) * ey);
-  }
+  // At the angle phi, or given its cosine c and sine s.
+  Eigen::Vector3d Rim(double phi) const { return Rim(std::cos(phi), std::sin(phi)); }
+  Eigen::Vector3d Rim(double c, double s) const { return p + r * (c * ex + s * ey); }
+  Eigen::Vector3d RimD(double phi) const { return RimD(std::cos(phi), std::sin(phi)); }
+  Eigen::Vector3d RimD(double c, double s) const { return r * (-s * ex + c * ey); }
   Eigen::Vector3d RimRadial(double phi) const {
     return std::cos(phi) * ex + std::sin(phi) * ey;
   }
 };
 
-Eigen::Vector3d Edge(double R, double psi) {
-  return Eigen::Vector3d(R * std::cos(psi), R * std::sin(psi), 0);
-}
-Eigen::Vector3d EdgeD(double R, double psi) {
-  return Eigen::Vector3d(-R * std::sin(psi), R * std::cos(psi), 0);
-}
+Eigen::Vector3d Edge(double R, double c, double s) { return Eigen::Vector3d(R * c, R * s, 0); }
+Eigen::Vector3d EdgeD(double R, double c, double s) { return Eigen::Vector3d(-R * s, R * c, 0); }
+Eigen::Vector3d Edge(double R, double psi) { return Edge(R, std::cos(psi), std::sin(psi)); }
+Eigen::Vector3d EdgeD(double R, double psi) { return EdgeD(R, std::cos(psi), std::sin(psi)); }
 
 double Rho(const Eigen::Vector3d& v) { return std::hypot(v.x(), v.y()); }
 
@@ -272,8 +284,8 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
 
   // ---- rim against the bore wall: local maxima of rho along the rim -------
   {
-    auto drho2 = [&](double phi) {
-      const Eigen::Vector3d P = f.Rim(phi), Pd = f.RimD(phi);
+    auto drho2 = [&](double c, double s) {
+      const Eigen::Vector3d P = f.Rim(c, s), Pd = f.RimD(c, s);
       return P.x() * Pd.x() + P.y() * Pd.y();
     };
     for (double phi : SignChanges(drho2, +1)) {
@@ -292,8 +304,8 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
 
   // ---- hole edge circle against the peg's side: local minima of d ---------
   {
-    auto dd2 = [&](double psi) {
-      const Eigen::Vector3d v = Edge(R, psi) - p, Qd = EdgeD(R, psi);
+    auto dd2 = [&](double c, double s) {
+      const Eigen::Vector3d v = Edge(R, c, s) - p, Qd = EdgeD(R, c, s);
       return v.dot(Qd) - v.dot(f.a) * Qd.dot(f.a);
     };
     for (double psi : SignChanges(dd2, -1)) {
@@ -357,14 +369,14 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
       if (std::abs(Rho(f.Rim(seed)) - R) <= 20 * cap) seeds.push_back(seed);
     }
   } else if (p.z() + m < 0 && p.z() + m > -cap) {
-    auto drho2 = [&](double phi) {
-      const Eigen::Vector3d P = f.Rim(phi), Pd = f.RimD(phi);
+    auto drho2 = [&](double c, double s) {
+      const Eigen::Vector3d P = f.Rim(c, s), Pd = f.RimD(c, s);
       return P.x() * Pd.x() + P.y() * Pd.y();
     };
     double rho_max = 0;
     for (double phi : SignChanges(drho2, +1)) rho_max = std::max(rho_max, Rho(f.Rim(phi)));
     if (rho_max - R > cap) {
-      auto rho2 = [&](double phi) { return f.Rim(phi).head<2>().squaredNorm() - R * R; };
+      auto rho2 = [&](double c, double s) { return f.Rim(c, s).head<2>().squaredNorm() - R * R; };
       for (int sgn : {+1, -1})
         for (double phi : SignChanges(rho2, sgn)) seeds.push_back(phi);
     }
