@@ -45,6 +45,19 @@ SimTK::MassProperties HandWithPeg(const BodySpec& hand, const PegSpec& peg, cons
 
 Eigen::Vector3d ToEigen(const Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
+// Read access to a SimTK::Vector through its contiguous storage when it has
+// one: Vector::operator[] is an out-of-line, range-checked call (Debian's
+// Simbody is built without NDEBUG), ~100 of them per evaluation here.
+class Values {
+ public:
+  explicit Values(const SimTK::Vector& v) : v_(v), p_(v.hasContiguousData() ? v.getContiguousScalarData() : nullptr) {}
+  double operator[](int i) const { return p_ ? p_[i] : v_[i]; }
+
+ private:
+  const SimTK::Vector& v_;
+  const double* p_;
+};
+
 }  // namespace
 
 // ============================================================ force elements
@@ -91,7 +104,7 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
     const int n = arm_.num_muscles();
     const auto sub = forces_.getMySubsystemIndex();
     const Paths& c = SimTK::Value<Paths>::downcast(s.getCacheEntry(sub, paths_cache_)).get();
-    const SimTK::Vector& z = s.getZ(sub);
+    const Values z(s.getZ(sub));
     auto& dyn = SimTK::Value<std::vector<MuscleDynamics>>::updDowncast(s.updCacheEntry(sub, cache_)).upd();
     for (int i = 0; i < n; ++i) {
       const PathGeometry& g = c.geometry[i];
@@ -106,12 +119,19 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
     const int n = arm_.num_muscles();
     const auto sub = forces_.getMySubsystemIndex();
     const auto& dyn = SimTK::Value<std::vector<MuscleDynamics>>::downcast(s.getCacheEntry(sub, cache_)).get();
-    const SimTK::Vector& u = excitations(s);
-    const SimTK::Vector& z = s.getZ(sub);
+    const Values u(excitations(s)), z(s.getZ(sub));
     SimTK::Vector& zdot = s.updZDot(sub);
+    double* zd = zdot.hasContiguousData() ? zdot.updContiguousScalarData() : nullptr;
     for (int i = 0; i < n; ++i) {
-      zdot[z0_ + i] = ActivationDerivative(u[i], z[z0_ + i], arm_.params_[i]);
-      zdot[z0_ + n + i] = dyn[i].fiber_velocity;
+      const double ad = ActivationDerivative(u[i], z[z0_ + i], arm_.params_[i]);
+      const double ld = dyn[i].fiber_velocity;
+      if (zd) {
+        zd[z0_ + i] = ad;
+        zd[z0_ + n + i] = ld;
+      } else {
+        zdot[z0_ + i] = ad;
+        zdot[z0_ + n + i] = ld;
+      }
     }
   }
 
