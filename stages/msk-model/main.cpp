@@ -2,8 +2,11 @@
 //   moment-arms [--q-deg a,b,c,d,e]   R by virtual work and as −∂l/∂q (central differences)
 //   contact-check --theta-x-deg A --theta-y-deg B --x-mm X --y-mm Y
 //                                     free peg pushed onto the hole (RunContactCheck)
-//   simulate --duration S --excitation U [--integrator cpodes|rk-merson] [--accuracy A]
-//                                     whole arm, constant excitations, peg in the hole
+//   simulate --duration S --excitation U [--settle S0] [--integrator esdirk|cpodes|rk-merson]
+//            [--esdirk-order 2|3|4] [--accuracy A] [--control-rate HZ]
+//                                     whole arm, constant excitations, peg in the hole:
+//                                     S0 untimed seconds (the peg drops onto the bore wall
+//                                     and rattles), then S timed seconds in contact
 // Coordinates in docs/model.md; all numbers SI unless the key says _mm / _deg.
 #include <cmath>
 #include <iostream>
@@ -105,32 +108,59 @@ nlohmann::json ContactCheck(const std::string& model, double tx_deg, double ty_d
   return out;
 }
 
-nlohmann::json Simulate(const std::string& model, double duration, double excitation, const std::string& method,
-                        double accuracy, double control_rate) {
-  if (!(excitation >= 0 && excitation <= 1)) throw msk::InputError("", "--excitation", "expected 0 <= U <= 1");
-  if (!(control_rate > 0)) throw msk::InputError("", "--control-rate", "expected a rate > 0 Hz");
+struct SimulateArgs {
+  double duration = 1.0;    // timed [s]
+  double settle = 0.2;      // untimed, before [s]
+  double excitation = 0.05;
+  std::string method = msk::ToString(msk::IntegratorOptions{}.method);
+  int esdirk_order = msk::IntegratorOptions{}.esdirk_order;
+  double accuracy = msk::IntegratorOptions{}.accuracy;
+  double control_rate = 100;
+};
+
+// From the insertion posture (peg 30 mm deep, u = a = excitation): `settle` seconds
+// untimed, in which the arm sags and the peg hits the bore wall and rattles in the
+// 0.15 mm clearance for ~30 ms, then `duration` timed seconds of sustained contact —
+// the issue-3 speed figure (docs/model.md §6.2). settle = 0 times the impact too.
+nlohmann::json Simulate(const std::string& model, const SimulateArgs& a) {
+  if (!(a.excitation >= 0 && a.excitation <= 1)) throw msk::InputError("", "--excitation", "expected 0 <= U <= 1");
+  if (!(a.control_rate > 0)) throw msk::InputError("", "--control-rate", "expected a rate > 0 Hz");
+  if (!(a.settle >= 0 && a.settle <= 3600)) throw msk::InputError("", "--settle", "expected 0 <= S0 <= 3600 s");
+  if (a.esdirk_order < 2 || a.esdirk_order > 4) throw msk::InputError("", "--esdirk-order", "expected 2, 3 or 4");
+  if (!(a.accuracy > 0 && a.accuracy < 1)) throw msk::InputError("", "--accuracy", "expected 0 < A < 1");
   const msk::Arm arm(msk::LoadModelSpec(model));
   SimTK::State s = arm.DefaultState();
-  const Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), excitation);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), a.excitation);
   arm.SetExcitations(s, u);
   arm.SetActivations(s, u.cwiseMax(arm.spec().minimum_activation));
   arm.EquilibrateMuscles(s);
   msk::TrialOptions opt;
-  opt.duration = duration;
-  opt.control_period = 1.0 / control_rate;
-  opt.integrator.method = msk::ParseIntegratorMethod(method);
-  opt.integrator.accuracy = accuracy;
+  opt.control_period = 1.0 / a.control_rate;
+  opt.integrator.method = msk::ParseIntegratorMethod(a.method);
+  opt.integrator.esdirk_order = a.esdirk_order;
+  opt.integrator.accuracy = a.accuracy;
+  msk::TrialSummary settle;
+  if (a.settle > 0) {
+    opt.duration = a.settle;
+    opt.record = false;
+    settle = msk::RunTrial(arm, s, opt, msk::ConstantExcitation(u), nullptr);
+    if (settle.status == msk::TrialSummary::Status::kIntegratorFailed) throw msk::NumericalError(settle.message);
+    s = settle.final_state;
+  }
+  opt.duration = a.duration;
+  opt.record = true;
   msk::TrialRecord rec;
   const msk::TrialSummary sum = msk::RunTrial(arm, s, opt, msk::ConstantExcitation(u), &rec);
   if (sum.status == msk::TrialSummary::Status::kIntegratorFailed) throw msk::NumericalError(sum.message);
   int touching = 0;
   for (int t : rec.touching) touching += t;
   const msk::PegPose p = arm.PegPoseInHole(sum.final_state);
-  return {{"model", model},
-          {"integrator", method},
-          {"accuracy", accuracy},
-          {"control_rate_hz", control_rate},
-          {"excitation", excitation},
+  nlohmann::json out = {{"model", model},
+          {"integrator", a.method},
+          {"accuracy", a.accuracy},
+          {"control_rate_hz", a.control_rate},
+          {"excitation", a.excitation},
+          {"settle", {{"simulated_time_s", settle.sim_time}, {"wall_time_s", settle.wall_time}}},
           {"simulated_time_s", sum.sim_time},
           {"wall_time_s", sum.wall_time},
           {"real_time_factor", sum.sim_time / sum.wall_time},
@@ -140,13 +170,16 @@ nlohmann::json Simulate(const std::string& model, double duration, double excita
           {"final_q_deg", ToStd(arm.q(sum.final_state) / kDeg)},
           {"final_peg_position_mm", {p.x * 1000, p.y * 1000, p.z * 1000}},
           {"final_peg_orientation_deg", {p.theta_x / kDeg, p.theta_y / kDeg, p.theta_z / kDeg}}};
+  if (opt.integrator.method == msk::IntegratorOptions::Method::kEsdirk) out["esdirk_order"] = a.esdirk_order;
+  return out;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model = msk::DefaultModelPath(), q_deg, method = "cpodes";
-  double tx = 17.3, ty = 0, x_mm = 0, y_mm = 0, duration = 1.0, excitation = 0.05, accuracy = 1e-4, rate = 100;
+  std::string model = msk::DefaultModelPath(), q_deg;
+  double tx = 17.3, ty = 0, x_mm = 0, y_mm = 0;
+  SimulateArgs sim;
   CLI::App* moment_arms = nullptr;
   CLI::App* contact = nullptr;
   CLI::App* simulate = nullptr;
@@ -163,17 +196,19 @@ int main(int argc, char** argv) {
         contact->add_option("--x-mm", x_mm, "start x of the bottom-face centre [mm]");
         contact->add_option("--y-mm", y_mm, "start y of the bottom-face centre [mm]");
         simulate = app.add_subcommand("simulate", "whole arm, constant excitations, peg in the hole");
-        simulate->add_option("--duration", duration, "simulated time [s]")->check(CLI::PositiveNumber);
-        simulate->add_option("--excitation", excitation, "excitation of every muscle [0..1]");
-        simulate->add_option("--integrator", method, "cpodes | rk-merson");
-        simulate->add_option("--accuracy", accuracy, "integrator relative accuracy");
-        simulate->add_option("--control-rate", rate, "controller (zero-order hold) rate [Hz]");
+        simulate->add_option("--duration", sim.duration, "timed simulated time [s]")->check(CLI::PositiveNumber);
+        simulate->add_option("--settle", sim.settle, "untimed simulated time before it [s] (default 0.2)");
+        simulate->add_option("--excitation", sim.excitation, "excitation of every muscle [0..1]");
+        simulate->add_option("--integrator", sim.method, "esdirk (default) | cpodes | rk-merson");
+        simulate->add_option("--esdirk-order", sim.esdirk_order, "ESDIRK order: 2 (TR-BDF2), 3 (default), 4");
+        simulate->add_option("--accuracy", sim.accuracy, "integrator relative accuracy (default 1e-4)");
+        simulate->add_option("--control-rate", sim.control_rate, "controller (zero-order hold) rate [Hz]");
       },
       [&](CLI::App&) {
         nlohmann::json out;
         if (moment_arms->parsed()) out = MomentArms(model, q_deg);
         if (contact->parsed()) out = ContactCheck(model, tx, ty, x_mm, y_mm);
-        if (simulate->parsed()) out = Simulate(model, duration, excitation, method, accuracy, rate);
+        if (simulate->parsed()) out = Simulate(model, sim);
         std::cout << out.dump(2) << "\n";
       });
 }

@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/model/arm_integrator.h"
+
 namespace {
 
 int RunTool(const std::string& args, std::string* out) {
@@ -30,11 +32,30 @@ TEST(MskModel, MomentArmsVirtualWorkMatchesFiniteDifferences) {
 
 TEST(MskModel, SimulateReportsRealTimeFactor) {
   std::string out;
-  ASSERT_EQ(RunTool("simulate --duration 0.05 --excitation 0.1", &out), 0);
+  ASSERT_EQ(RunTool("simulate --duration 0.05 --settle 0 --excitation 0.1", &out), 0);
   const auto j = nlohmann::json::parse(out);
   EXPECT_NEAR(j["simulated_time_s"].get<double>(), 0.05, 1e-12);
+  EXPECT_EQ(j["settle"]["simulated_time_s"].get<double>(), 0.0);
   EXPECT_GT(j["real_time_factor"].get<double>(), 0.0);
   EXPECT_LT(j["max_penetration_mm"].get<double>(), 0.15);
+  // The default integrator is the library's (IntegratorOptions{}), not a CLI choice.
+  EXPECT_EQ(j["integrator"].get<std::string>(), msk::ToString(msk::IntegratorOptions{}.method));
+  EXPECT_EQ(j["esdirk_order"].get<int>(), msk::IntegratorOptions{}.esdirk_order);
+}
+
+// The settle interval is simulated but not timed, and the timed run continues from
+// its end state: settle 0.03 s + 0.02 s timed ends where 0.05 s timed ends, to the
+// integrator's accuracy (the restart changes the steps: 0.004 µm measured; 0.1 µm asked),
+// where a restart from the initial state would be tens of µm off.
+TEST(MskModel, SimulateSettleContinuesTheSameTrajectory) {
+  std::string a, b;
+  ASSERT_EQ(RunTool("simulate --duration 0.05 --settle 0 --excitation 0.1", &a), 0);
+  ASSERT_EQ(RunTool("simulate --duration 0.02 --settle 0.03 --excitation 0.1", &b), 0);
+  const auto ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
+  EXPECT_NEAR(jb["settle"]["simulated_time_s"].get<double>(), 0.03, 1e-12);
+  EXPECT_NEAR(jb["simulated_time_s"].get<double>(), 0.02, 1e-12);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(ja["final_peg_position_mm"][k].get<double>(), jb["final_peg_position_mm"][k].get<double>(), 1e-4);
 }
 
 TEST(MskModel, BadInputExitsWithTwo) {
@@ -42,6 +63,10 @@ TEST(MskModel, BadInputExitsWithTwo) {
   EXPECT_EQ(RunTool("moment-arms --q-deg 1,2,3", &out), 2);
   EXPECT_EQ(RunTool("--model /nonexistent.json moment-arms", &out), 2);
   EXPECT_EQ(RunTool("simulate --excitation 2", &out), 2);
+  EXPECT_EQ(RunTool("simulate --settle -1", &out), 2);
+  EXPECT_EQ(RunTool("simulate --esdirk-order 5", &out), 2);
+  EXPECT_EQ(RunTool("simulate --accuracy 0", &out), 2);
+  EXPECT_EQ(RunTool("simulate --integrator euler", &out), 2);
 }
 
 }  // namespace
