@@ -569,17 +569,25 @@ def main():
     ap.add_argument("--reference", default=DEFAULT_REF)
     ap.add_argument("--out", default=os.path.join(HERE, "arm16.json"))
     # Other postures, for studies such as datasets/models/scan_postures.py
-    # (docs/cmc.md §6); the defaults give the shipped arm16.json.
+    # (docs/cmc.md §6). Only the call without these flags gives the shipped
+    # arm16.json byte for byte: a flag's degrees go through math.radians, which
+    # differs from the stored literals by < 1e-8 rad even for the default values.
     ap.add_argument("--shoulder-elv-deg", type=float, help="locked shoulder elevation (default 30)")
     ap.add_argument("--elv-angle-deg", type=float, help="locked plane of elevation (default 0)")
-    ap.add_argument("--insertion-deg", help="insertion posture shoulder_rot,elbow_flexion (default -20,25)")
+    ap.add_argument("--insertion-deg", metavar="ROT,ELBOW",
+                    help="insertion posture shoulder_rot,elbow_flexion; write --insertion-deg=-20,25 "
+                         "(with '=': the value starts with '-')")
     args = ap.parse_args()
+    if args.insertion_deg is not None:
+        try:
+            rot, elbow = (float(v) for v in args.insertion_deg.split(","))
+        except ValueError:
+            ap.error("--insertion-deg: expected two numbers ROT,ELBOW in degrees, got %r" % args.insertion_deg)
     if args.shoulder_elv_deg is not None:
         LOCKED["shoulder_elv"] = math.radians(args.shoulder_elv_deg)
     if args.elv_angle_deg is not None:
         LOCKED["elv_angle"] = math.radians(args.elv_angle_deg)
     if args.insertion_deg is not None:
-        rot, elbow = (float(v) for v in args.insertion_deg.split(","))
         Q_INSERT[0], Q_INSERT[1] = math.radians(rot), math.radians(elbow)
     spec = round_floats(derive(args.reference))
     with open(args.out, "w") as fh:

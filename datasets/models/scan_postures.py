@@ -12,6 +12,9 @@ the static load the elbow/shoulder muscles must hold), and runs msk-movements
 on the variant: "reached" means every movement of the experiment, from the
 paper's initial state on, passes the inverse-kinematics checks.
 
+The shipped posture's row is derived through the flags too, so its model
+differs from arm16.json by < 1e-8 in a few values (derive_arm16.py says why).
+
 Why this exists: issue 4 asks for the elbow/shoulder muscles to stay near their
 minimum during the basic movements; docs/cmc.md §6 reports the scan.
 The gravity torques here agree with Simbody's (mobility forces of

@@ -282,7 +282,7 @@ Arm::Arm(ModelSpec spec, const ArmOptions& options) : spec_(std::move(spec)), op
     SimTK::Body::Rigid hand(HandWithPeg(spec_.bodies[3], spec_.peg, X_BP_));
     wrist_mobilizer_ = new CoupledWristMobilizer(matter, *wrist_);  // owned by the mobilized body
     SimTK::MobilizedBody::Custom mobod(parent, wrist_mobilizer_,
-                                       Transform(Rotation(), ToVec3(spec_.wrist.origin_in_radius)), hand, Transform());
+                                       Transform(ToVec3(spec_.wrist.origin_in_radius)), hand, Transform());
     mobod_[3] = mobod.getMobilizedBodyIndex();
   }
 

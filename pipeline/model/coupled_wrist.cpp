@@ -13,8 +13,10 @@ unsigned long NextId() {
   return next++;
 }
 
-// One slot per (object, argument list), per thread: thread-local so that
-// Arms in different threads never share it. Arguments compared bitwise.
+// One slot per thread (per function), keyed by the owner's id and the
+// arguments compared bitwise: thread-local so that Arms in different threads
+// never share it. Another CoupledWrist's call evicts the entry (a recompute,
+// never a wrong value).
 template <int N, class Value>
 struct Memo {
   unsigned long id = 0;

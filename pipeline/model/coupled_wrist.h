@@ -33,7 +33,8 @@ class CoupledWrist {
     SimTK::Vec3 w_dev, w_flex;       // ω_P per unit ḋ, ḟ [rad/rad], in F
     SimTK::SpatialVec H_dev, H_flex; // columns of H: V_FM per unit ḋ, ḟ, in F
   };
-  // Memoised per thread for the last (dev, flex) of this object: Simbody asks
+  // Memoised: one slot per thread, keyed by this object's id and (dev, flex)
+  // (another wrist's call evicts it, coupled_wrist.cpp). Simbody asks
   // for X_FM, H and Hᵀ of the same q ~9 times per realisation (and the arm's
   // frames once more); a pure function, so the memo returns the same bits.
   Kinematics Evaluate(double dev, double flex) const;

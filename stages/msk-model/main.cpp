@@ -8,6 +8,7 @@
 //                                     S0 untimed seconds (the peg drops onto the bore wall
 //                                     and rattles), then S timed seconds in contact
 // Coordinates in docs/model.md; all numbers SI unless the key says _mm / _deg.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -128,6 +129,25 @@ nlohmann::json Simulate(const std::string& model, const SimulateArgs& a) {
   if (!(a.settle >= 0 && a.settle <= 3600)) throw msk::InputError("", "--settle", "expected 0 <= S0 <= 3600 s");
   if (a.esdirk_order < 2 || a.esdirk_order > 4) throw msk::InputError("", "--esdirk-order", "expected 2, 3 or 4");
   if (!(a.accuracy > 0 && a.accuracy < 1)) throw msk::InputError("", "--accuracy", "expected 0 < A < 1");
+  // RunTrial runs whole control ticks: a settle or duration that is not a whole
+  // number of them would be floored silently (or refused as trial/…).
+  const double period = 1.0 / a.control_rate;
+  const auto whole_ticks = [&](double t) {
+    const double k = std::round(t / period);
+    return k >= 1 && std::abs(t - k * period) <= 1e-9 * std::max(1.0, t);
+  };
+  if (a.settle > 0 && !whole_ticks(a.settle))
+    throw msk::InputError("", "--settle", "expected 0 or a whole number of control periods (" +
+                                              std::to_string(period) + " s)");
+  if (!whole_ticks(a.duration))
+    throw msk::InputError("", "--duration", "expected a whole number (>= 1) of control periods (" +
+                                                std::to_string(period) + " s)");
+  msk::IntegratorOptions::Method method;
+  try {
+    method = msk::ParseIntegratorMethod(a.method);
+  } catch (const msk::InputError&) {
+    throw msk::InputError("", "--integrator", "expected esdirk, cpodes or rk-merson, got \"" + a.method + "\"");
+  }
   const msk::Arm arm(msk::LoadModelSpec(model));
   SimTK::State s = arm.DefaultState();
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), a.excitation);
@@ -135,8 +155,8 @@ nlohmann::json Simulate(const std::string& model, const SimulateArgs& a) {
   arm.SetActivations(s, u.cwiseMax(arm.spec().minimum_activation));
   arm.EquilibrateMuscles(s);
   msk::TrialOptions opt;
-  opt.control_period = 1.0 / a.control_rate;
-  opt.integrator.method = msk::ParseIntegratorMethod(a.method);
+  opt.control_period = period;
+  opt.integrator.method = method;
   opt.integrator.esdirk_order = a.esdirk_order;
   opt.integrator.accuracy = a.accuracy;
   msk::TrialSummary settle;
@@ -160,13 +180,16 @@ nlohmann::json Simulate(const std::string& model, const SimulateArgs& a) {
           {"accuracy", a.accuracy},
           {"control_rate_hz", a.control_rate},
           {"excitation", a.excitation},
-          {"settle", {{"simulated_time_s", settle.sim_time}, {"wall_time_s", settle.wall_time}}},
+          // The untimed part has the impact: its penetration and steps are reported
+          // here and the top-level max_penetration_mm covers both parts.
+          {"settle", {{"simulated_time_s", settle.sim_time}, {"wall_time_s", settle.wall_time},
+                      {"steps", settle.steps}, {"max_penetration_mm", settle.max_penetration * 1000}}},
           {"simulated_time_s", sum.sim_time},
           {"wall_time_s", sum.wall_time},
           {"real_time_factor", sum.sim_time / sum.wall_time},
           {"steps", sum.steps},
           {"touching_fraction", rec.rows() ? double(touching) / rec.rows() : 0.0},
-          {"max_penetration_mm", sum.max_penetration * 1000},
+          {"max_penetration_mm", std::max(settle.max_penetration, sum.max_penetration) * 1000},
           {"final_q_deg", ToStd(arm.q(sum.final_state) / kDeg)},
           {"final_peg_position_mm", {p.x * 1000, p.y * 1000, p.z * 1000}},
           {"final_peg_orientation_deg", {p.theta_x / kDeg, p.theta_y / kDeg, p.theta_z / kDeg}}};

@@ -54,6 +54,11 @@ TEST(MskModel, SimulateSettleContinuesTheSameTrajectory) {
   const auto ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
   EXPECT_NEAR(jb["settle"]["simulated_time_s"].get<double>(), 0.03, 1e-12);
   EXPECT_NEAR(jb["simulated_time_s"].get<double>(), 0.02, 1e-12);
+  // The impact happens in the settle part: its penetration is reported there and
+  // in the run's maximum.
+  EXPECT_GT(jb["settle"]["steps"].get<int>(), 0);
+  EXPECT_GT(jb["settle"]["max_penetration_mm"].get<double>(), 0.0);
+  EXPECT_GE(jb["max_penetration_mm"].get<double>(), jb["settle"]["max_penetration_mm"].get<double>());
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(ja["final_peg_position_mm"][k].get<double>(), jb["final_peg_position_mm"][k].get<double>(), 1e-4);
 }
@@ -67,6 +72,8 @@ TEST(MskModel, BadInputExitsWithTwo) {
   EXPECT_EQ(RunTool("simulate --esdirk-order 5", &out), 2);
   EXPECT_EQ(RunTool("simulate --accuracy 0", &out), 2);
   EXPECT_EQ(RunTool("simulate --integrator euler", &out), 2);
+  EXPECT_EQ(RunTool("simulate --settle 0.015", &out), 2);   // not a whole number of 10 ms ticks
+  EXPECT_EQ(RunTool("simulate --duration 0.001", &out), 2);  // less than one tick
 }
 
 }  // namespace
