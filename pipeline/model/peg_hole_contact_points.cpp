@@ -283,12 +283,14 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
       &out);
 
   // ---- rim against the bore wall: local maxima of rho along the rim -------
+  // (also the rim's farthest reach from the axis, used again below)
+  const auto drho2 = [&](double c, double s) {
+    const Eigen::Vector3d P = f.Rim(c, s), Pd = f.RimD(c, s);
+    return P.x() * Pd.x() + P.y() * Pd.y();
+  };
+  const std::vector<double> rim_rho_maxima = SignChanges(drho2, +1);
   {
-    auto drho2 = [&](double c, double s) {
-      const Eigen::Vector3d P = f.Rim(c, s), Pd = f.RimD(c, s);
-      return P.x() * Pd.x() + P.y() * Pd.y();
-    };
-    for (double phi : SignChanges(drho2, +1)) {
+    for (double phi : rim_rho_maxima) {
       const Eigen::Vector3d P = f.Rim(phi);
       const double rho = Rho(P);
       if (!(P.z() < 0 && rho > R)) continue;
@@ -369,12 +371,8 @@ std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
       if (std::abs(Rho(f.Rim(seed)) - R) <= 20 * cap) seeds.push_back(seed);
     }
   } else if (p.z() + m < 0 && p.z() + m > -cap) {
-    auto drho2 = [&](double c, double s) {
-      const Eigen::Vector3d P = f.Rim(c, s), Pd = f.RimD(c, s);
-      return P.x() * Pd.x() + P.y() * Pd.y();
-    };
     double rho_max = 0;
-    for (double phi : SignChanges(drho2, +1)) rho_max = std::max(rho_max, Rho(f.Rim(phi)));
+    for (double phi : rim_rho_maxima) rho_max = std::max(rho_max, Rho(f.Rim(phi)));
     if (rho_max - R > cap) {
       auto rho2 = [&](double c, double s) { return f.Rim(c, s).head<2>().squaredNorm() - R * R; };
       for (int sgn : {+1, -1})

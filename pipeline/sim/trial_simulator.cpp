@@ -66,6 +66,8 @@ void TrialOptions::validate() const {
   integrator.validate();
 }
 
+int TrialOptions::ticks() const { return static_cast<int>(std::floor(duration / control_period + 1e-9)); }
+
 const char* ToString(TrialSummary::Status s) {
   switch (s) {
     case TrialSummary::Status::kCompleted: return "completed";
@@ -82,7 +84,7 @@ TrialSummary RunTrial(const Arm& arm, const SimTK::State& initial, const TrialOp
   TrialSummary summary;
   ArmIntegrator integ(arm, initial, options.integrator);
   const double t0 = initial.getTime();
-  const int ticks = static_cast<int>(std::floor(options.duration / options.control_period + 1e-9));
+  const int ticks = options.ticks();
   const int n = arm.num_muscles();
   TrialRecord unused;
   TrialRecord& rec = record ? *record : unused;

@@ -51,6 +51,9 @@ struct TrialOptions {
   IntegratorOptions integrator;  // ESDIRK (L-stable, order 4), accuracy 1e-4 by default (arm_integrator.h)
   bool record = true;
   void validate() const;         // InputError naming the field ("trial/<name>")
+  // Control ticks RunTrial runs: floor(duration / control_period), with 1e-9 of
+  // slack so that e.g. 1.2 s / 0.01 s is 120 (a remainder is not simulated).
+  int ticks() const;
 };
 
 // Time series, one row per control tick (n rows).

@@ -129,11 +129,15 @@ nlohmann::json Simulate(const std::string& model, const SimulateArgs& a) {
   if (!(a.settle >= 0 && a.settle <= 3600)) throw msk::InputError("", "--settle", "expected 0 <= S0 <= 3600 s");
   if (a.esdirk_order < 2 || a.esdirk_order > 4) throw msk::InputError("", "--esdirk-order", "expected 2, 3 or 4");
   if (!(a.accuracy > 0 && a.accuracy < 1)) throw msk::InputError("", "--accuracy", "expected 0 < A < 1");
-  // RunTrial runs whole control ticks: a settle or duration that is not a whole
-  // number of them would be floored silently (or refused as trial/…).
+  // RunTrial runs whole control ticks (TrialOptions::ticks): a settle or
+  // duration that is not a whole number of them would be floored silently (or
+  // refused as trial/…).
   const double period = 1.0 / a.control_rate;
   const auto whole_ticks = [&](double t) {
-    const double k = std::round(t / period);
+    msk::TrialOptions o;
+    o.duration = t;
+    o.control_period = period;
+    const int k = o.ticks();
     return k >= 1 && std::abs(t - k * period) <= 1e-9 * std::max(1.0, t);
   };
   if (a.settle > 0 && !whole_ticks(a.settle))
