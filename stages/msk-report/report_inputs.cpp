@@ -252,7 +252,7 @@ ReportInputs LoadReportInputs(const LoadRequest& request) {
 
   double trials_wall = 0;
   bool trials_timed = false, movements_timed = false, cmc_timed = false;
-  std::optional<double> movements_wall, cmc_wall;
+  std::optional<double> movements_wall, cmc_wall, synergies_wall;
   std::map<std::string, std::string> condition_files;
   for (const auto& [kind, f] : files) {
     const io::ArtefactReader r(f, kind);
@@ -269,6 +269,9 @@ ReportInputs LoadReportInputs(const LoadRequest& request) {
       in.artefacts.push_back(Describe(r, kind));
     } else if (kind == "synergies") {
       in.synergies = ReadSynergies(r);
+      bool synergies_timed = false;
+      const double s = SumOfUnitWallTimes(r, "/dof", "summary", &synergies_timed);
+      if (synergies_timed) synergies_wall = s;
       in.artefacts.push_back(Describe(r, kind));
     } else {
       ConditionData c = ReadCondition(r, in.experiment, in.expected_conditions);
@@ -301,7 +304,7 @@ ReportInputs LoadReportInputs(const LoadRequest& request) {
 
   in.stage_wall_time_s["msk-movements"] = movements_wall;
   in.stage_wall_time_s["msk-cmc"] = cmc_wall;
-  in.stage_wall_time_s["msk-synergies"] = std::nullopt;  // synergies.h5 records no wall time
+  in.stage_wall_time_s["msk-synergies"] = synergies_wall;
   in.stage_wall_time_s["msk-trials"] = trials_timed ? std::optional<double>(trials_wall) : std::nullopt;
   return in;
 }

@@ -1,6 +1,7 @@
 #include "stages/msk-synergies/synergy_stage.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -128,6 +129,7 @@ std::string RunPipelineSynergies(const PipelineSynergyRequest& r, Progress& prog
   }
   progress.Note("msk-synergies: sparse NNMF of theta_x and theta_y (" + std::to_string(options.restarts) +
                 " restarts each, rank " + std::to_string(options.rank) + ")");
+  const auto wall0 = std::chrono::steady_clock::now();
   ArmSynergies s;
   try {
     const bool by_effect = e.synergies.direction == "effect";
@@ -146,6 +148,9 @@ std::string RunPipelineSynergies(const PipelineSynergyRequest& r, Progress& prog
   const int max_rank = std::min<int>(6, static_cast<int>(std::min(A[0].rows(), A[1].rows())));
   for (int d = 0; d < 2; ++d) by_rank[d] = RankSweep(A[d], 1, max_rank, sweep_options);
   progress.Advance(2);
+  // Wall time of the extraction (both DoFs and the rank sweep), in each DoF's summary as half
+  // of it: the report sums the units' wall times per stage.
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   io::ArtefactWriter w("synergies", r.out, prov);
   w.PutStrings("/muscle_names", activations.Strings("/muscle_names"));
@@ -193,6 +198,7 @@ std::string RunPipelineSynergies(const PipelineSynergyRequest& r, Progress& prog
                                                                           x.direction.correlation.size())},
                         {"column_order", x.direction.order},
                         {"direction_rule", e.synergies.direction},
+                        {"wall_time_s", wall / 2},
                         {"direction_effect", std::vector<double>(x.direction.effect.data(),
                                                                  x.direction.effect.data() + x.direction.effect.size())},
                         {"activation_floor", e.synergies.activation_floor ? nlohmann::json(*e.synergies.activation_floor)
