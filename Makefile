@@ -90,11 +90,13 @@ $(OUT)/report/index.html: $(BIN)/msk-report $(OUT)/.config/report.json $(REPORT_
 	$(BIN)/msk-report $(STAGE_ARGS) --in $(OUT)/movements.h5 $(OUT)/activations.h5 $(OUT)/synergies.h5 \
 	  $(REPORT_TRIALS) --out $(OUT)/report
 
-movements: build $(OUT)/movements.h5
-cmc: build $(OUT)/activations.h5
-synergies: build $(OUT)/synergies.h5
-trials: build $(TRIALS)
-report: build $(OUT)/report/index.html
+# Each goal builds first, then makes its artefacts in a sub-make: as plain prerequisites
+# `make -j2 synergies` ran a stage while the full build was still linking its binary.
+movements: build ; @$(MAKE) --no-print-directory $(OUT)/movements.h5
+cmc: build ; @$(MAKE) --no-print-directory $(OUT)/activations.h5
+synergies: build ; @$(MAKE) --no-print-directory $(OUT)/synergies.h5
+trials: build ; @$(MAKE) --no-print-directory $(TRIALS)
+report: build ; @$(MAKE) --no-print-directory $(OUT)/report/index.html
 
 # The demo runs every stage that exists so far, in pipeline order.
 DEMO_GOALS := $(if $(call have,movements),$(OUT)/movements.h5) \
