@@ -15,6 +15,7 @@ MovementPlanOptions MovementPlanOptionsFrom(const Experiment& e, double peg_radi
     to->duration = from->duration;
     to->centre = Eigen::Vector2d(from->centre[0], from->centre[1]);
   }
+  if (e.basic_position) o.basic_position = Eigen::Vector3d((*e.basic_position)[0], (*e.basic_position)[1], (*e.basic_position)[2]);
   return o;
 }
 

@@ -39,6 +39,8 @@ void MovementPlanOptions::validate() const {
   }
   for (int j : held_joints)
     if (j < 0) throw InputError("", "held_joints", "expected joint indices >= 0");
+  if (basic_position && !basic_position->allFinite())
+    throw InputError("", "basic_position", "expected a finite position [m]");
   if (!(basic_start_lift >= 0) || !std::isfinite(basic_start_lift))
     throw InputError("", "basic_start_lift", "expected a height >= 0 m");
 }
@@ -135,6 +137,7 @@ MovementSet PlanMovements(const PoseKinematics& kinematics, const MovementPlanOp
     return SolvePoseIk(kinematics, options.initial_pose, initial_weight, seed, ik_options);
   });
   PoseVector raised = options.initial_pose;
+  if (options.basic_position) raised.head<3>() = *options.basic_position;
   raised[kPoseZ] += options.basic_start_lift;
   set.basic_start_q = with_context("basic_start", [&] {
     return SolvePoseIk(kinematics, raised, initial_weight, set.initial_q, ik_options);

@@ -16,7 +16,7 @@
 //   as stage 2 keeps moving down). If the travel is shorter than the ramp's V·T_r/2 the ramp
 //   is shortened to 2·travel/V.
 // theta_x / theta_y (§3 basic movements): from the posture q_b that puts the peg at the
-//   initial state raised by `basic_start_lift`, with the movement's centre orientation if it
+//   initial state (or `basic_position`, if set) raised by `basic_start_lift`, with the movement's centre orientation if it
 //   has one (IK, θz free; one q_b per movement), θx (resp. θy) follows
 //   θ₀ + the basic profile of minimum_jerk.h (default 0 → +A → −A → 0, "accelerating in both
 //   directions") while the other two orientation angles stay at their values at q_b and the
@@ -65,6 +65,9 @@ struct MovementPlanOptions {
   // Indices of the joints held still in the basic movements (shoulder_rot, elbow_flexion).
   std::vector<int> held_joints = {0, 1};
   double basic_start_lift = 0.010;  // basic movements start this far above the initial state [m]
+  // Position [m] the basic movements start from before the lift; nullopt = the initial
+  // state's. Lets trials start elsewhere with the synergies of one posture (docs/trials.md).
+  std::optional<Eigen::Vector3d> basic_position;
   // Throws InputError naming the field ("" file; the caller adds it).
   void validate() const;
 };

@@ -63,6 +63,10 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
     slot->duration = b.at("duration_s").get<double>();
     slot->centre = {b.at("centre_deg")[0].get<double>() * kDeg, b.at("centre_deg")[1].get<double>() * kDeg};
   }
+  if (mv.contains("basic_position_mm")) {
+    const auto& p = mv.at("basic_position_mm");
+    e.basic_position = std::array<double, 3>{p[0].get<double>() * kMm, p[1].get<double>() * kMm, p[2].get<double>() * kMm};
+  }
   const auto& ik = mv.at("inverse_kinematics");
   e.ik.position_weight = ik.at("position_weight_per_m");
   e.ik.orientation_weight = ik.at("orientation_weight_per_rad");

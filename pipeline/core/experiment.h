@@ -92,6 +92,8 @@ struct Experiment {
   double approach_speed = 0;               // m/s
   double approach_stop_above_contact = 0;  // m
   BasicMovementConfig theta_x, theta_y;
+  // Where the basic movements are centred (m, hole frame); nullopt = initial_position.
+  std::optional<std::array<double, 3>> basic_position;
   InverseKinematicsConfig ik;
   CmcConfig cmc;
   SynergyConfig synergies;

@@ -65,8 +65,9 @@ struct AssemblyControllerOptions {
   // through a face only grinds the integrator through meaningless physics.
   double max_penetration = 1e-3;
   // Integrator steps a trial's stages 2–4 may take (TrialOptions::max_steps); a normal trial
-  // takes 5 000–15 000.
-  long max_steps = 300000;
+  // takes 5 000–15 000. At 300 000 one pathological trial (a peg chattering on the hole's
+  // edge) ran 567 s of wall time for nothing; 60 000 bounds it at ~1–2 min.
+  long max_steps = 60000;
   int channels() const { return static_cast<int>(W.cols()); }
   void validate(int num_muscles) const;   // InputError naming the field
 };

@@ -32,7 +32,8 @@ nlohmann::json PlanJson(const MovementPlanOptions& o) {
           {"theta_x", basic(o.theta_x)},
           {"theta_y", basic(o.theta_y)},
           {"held_joints", o.held_joints},
-          {"basic_start_lift_m", o.basic_start_lift}};
+          {"basic_start_lift_m", o.basic_start_lift},
+          {"basic_position_m", o.basic_position ? nlohmann::json{(*o.basic_position)[0], (*o.basic_position)[1], (*o.basic_position)[2]} : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json IkJson(const IkOptions& o) {
