@@ -98,6 +98,31 @@ TEST(MovementPlan, PlansAndSolvesAllThreeMovementsOnTheReferenceChain) {
   EXPECT_GE(set.min_basic_lowest_point_height, o.approach.stop_above_contact);
 }
 
+TEST(MovementPlan, BasicPositionMovesOnlyTheBasicMovements) {
+  // The basic movements start basic_start_lift above basic_position (FK of q_b), the approach
+  // still starts at the initial state; with basic_position at a second start, that start's
+  // basic movements are those of the first one (the trials' other start states).
+  const SerialChainKinematics chain = ReferenceArmChain();
+  const MovementPlanOptions first = PaperLikeOptions();
+  MovementPlanOptions second = first;
+  second.initial_pose[kPoseX] += 0.012;
+  second.initial_pose[kPoseY] -= 0.008;
+  second.basic_position = first.initial_pose.head<3>();
+  const MovementSet a = PlanMovements(chain, first, IkOptions{}, Eigen::VectorXd::Zero(5));
+  const MovementSet b = PlanMovements(chain, second, IkOptions{}, Eigen::VectorXd::Zero(5));
+  const PoseVector pa = chain.Pose(b.basic_start_q), start = chain.Pose(b.initial_q);
+  for (int c : {kPoseX, kPoseY}) {
+    EXPECT_NEAR(pa[c], first.initial_pose[c], 1e-9);
+    EXPECT_NEAR(start[c], second.initial_pose[c], 1e-9);
+  }
+  EXPECT_NEAR(pa[kPoseZ], first.initial_pose[kPoseZ] + first.basic_start_lift, 1e-9);
+  for (int m : {1, 2})
+    EXPECT_LT((a.movements[m].solution.q - b.movements[m].solution.q).cwiseAbs().maxCoeff(), 1e-6)
+        << a.movements[m].name;
+  second.basic_position = Eigen::Vector3d(0, std::nan(""), 0);
+  EXPECT_THROW(second.validate(), InputError);
+}
+
 TEST(MovementPlan, BadInputsAreInputErrors) {
   MovementPlanOptions o = PaperLikeOptions();
   o.initial_pose[kPoseZ] = 0.005;  // lowest point already below the stop height
