@@ -37,4 +37,18 @@ Eigen::MatrixXd LearnFeedforward(const Eigen::MatrixXd& h_ff_prev, const Eigen::
   return h;
 }
 
+Eigen::MatrixXd ZeroPhaseLowPass(const Eigen::MatrixXd& x, double cutoff_hz, double dt) {
+  if (!(cutoff_hz > 0) || !std::isfinite(cutoff_hz)) throw InputError("", "ilc/q_filter_hz", "expected a cutoff > 0 Hz");
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("", "controller/rate_hz", "expected a sample interval > 0 s");
+  const double a = 1 - std::exp(-2 * M_PI * cutoff_hz * dt);
+  Eigen::MatrixXd y = x;
+  const Eigen::Index n = x.rows();
+  if (n == 0) return y;
+  for (Eigen::Index c = 0; c < y.cols(); ++c) {
+    for (Eigen::Index j = 1; j < n; ++j) y(j, c) = y(j - 1, c) + a * (y(j, c) - y(j - 1, c));
+    for (Eigen::Index j = n - 2; j >= 0; --j) y(j, c) = y(j + 1, c) + a * (y(j, c) - y(j + 1, c));
+  }
+  return y;
+}
+
 }  // namespace msk

@@ -11,6 +11,12 @@
 // (settle or rotate, the paper's tables). "t + 1" is the next controller tick; the learning
 // window is stages 2–3 indexed from the start of stage 2, and its last sample stands in for
 // the one after it.
+//
+// Q-filter (optional, `ilc.q_filter_hz`; absent = Eq. 33 as printed): h_ff^k = Q[h_ff^k] with
+// Q a zero-phase low-pass, the standard robustness filter of ILC (Bristow, Tharayil & Alleyne
+// 2006, IEEE Control Systems 26(3)): the update of Eq. 33 adds the error's high-frequency
+// content (the D_ff·ė term, the 0.5° quantiser's steps) trial after trial where the arm does
+// not follow it, and without Q it grows until the trial fails (measured: docs/trials.md §5).
 #pragma once
 
 #include <Eigen/Core>
@@ -34,5 +40,12 @@ double LearningRate(const StageGains& gains, int trial);
 Eigen::MatrixXd LearnFeedforward(const Eigen::MatrixXd& h_ff_prev, const Eigen::MatrixXd& e_prev,
                                  const Eigen::MatrixXd& edot_prev, const std::vector<const StageGains*>& gains_of_tick,
                                  const Eigen::MatrixXd& G, int trial);
+
+// Zero-phase low-pass Q of each column of x [N × m], sampled every `dt` s: the first-order
+// filter y_j = y_{j−1} + a (x_j − y_{j−1}), a = 1 − exp(−2π f_c dt), run forwards and then
+// backwards, each pass started at rest on its first sample (a constant passes unchanged).
+// Gain at frequency f (interior, away from the ends): |a / (1 − (1 − a) e^{−i2πf dt})|²,
+// phase 0. Throws InputError unless f_c > 0 and dt > 0.
+Eigen::MatrixXd ZeroPhaseLowPass(const Eigen::MatrixXd& x, double cutoff_hz, double dt);
 
 }  // namespace msk

@@ -102,6 +102,7 @@ struct Experiment {
   std::map<std::string, GainSet> gains;  // "high-precision", "low-precision"
   double insert_duration = 0;            // s
   int ilc_trials = 0;
+  std::optional<double> ilc_q_filter_hz;  // Q-filter cutoff (iterative_learning.h); nullopt = none
   std::map<int, std::vector<std::string>> dysfunction_sets;
   std::vector<Condition> conditions;
   TrialControllerConfig trial_controller;

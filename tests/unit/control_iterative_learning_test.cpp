@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <vector>
 
 #include "pipeline/control/iterative_learning.h"
@@ -122,6 +123,32 @@ TEST(IterativeLearning, RefusesMismatchedWindows) {
   EXPECT_THROW(LearnFeedforward(Eigen::MatrixXd::Zero(3, 2), Eigen::MatrixXd::Zero(3, 2), Eigen::MatrixXd::Zero(3, 2), gains,
                                 Eigen::Matrix2d::Identity(), 1),
                InputError);
+}
+
+TEST(QFilter, PassesAConstantAndAttenuatesASineByTheAnalyticGainWithoutPhase) {
+  const double dt = 0.01, fc = 2.0, a = 1 - std::exp(-2 * M_PI * fc * dt);
+  const int N = 2000;
+  Eigen::MatrixXd x(N, 2);
+  const double f = 5.0, w = 2 * M_PI * f * dt;
+  for (int j = 0; j < N; ++j) x(j, 0) = 0.3, x(j, 1) = std::cos(w * j);
+  const Eigen::MatrixXd y = ZeroPhaseLowPass(x, fc, dt);
+  for (int j = 0; j < N; ++j) EXPECT_NEAR(y(j, 0), 0.3, 1e-15);
+  // |H(f)|² of the forward-backward first-order filter; zero phase: y = g·cos in the interior.
+  const double g = std::pow(std::abs(a / (1.0 - (1 - a) * std::exp(std::complex<double>(0, -w)))), 2);
+  for (int j = 500; j < 1500; ++j) EXPECT_NEAR(y(j, 1), g * std::cos(w * j), 1e-9) << j;
+  EXPECT_LT(g, 0.2);  // 5 Hz through a 2 Hz Q: what the filter is for
+}
+
+TEST(QFilter, IsSymmetricOnASymmetricPulseAndRefusesBadCutoffs) {
+  const int N = 401;
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(N, 1);
+  x(200, 0) = 1;
+  const Eigen::MatrixXd y = ZeroPhaseLowPass(x, 3.0, 0.01);
+  for (int d = 1; d < 150; ++d) EXPECT_NEAR(y(200 - d, 0), y(200 + d, 0), 1e-12) << d;
+  EXPECT_NEAR(y.sum(), 1.0, 1e-6);  // unit DC gain
+  EXPECT_THROW(ZeroPhaseLowPass(x, 0.0, 0.01), InputError);
+  EXPECT_THROW(ZeroPhaseLowPass(x, std::nan(""), 0.01), InputError);
+  EXPECT_THROW(ZeroPhaseLowPass(x, 1.0, 0.0), InputError);
 }
 
 }  // namespace
