@@ -130,11 +130,22 @@ std::vector<Figure> CmcFigures(const ReportInputs& in, FigureSet& set) {
     const CmcMovement& c = in.cmc->movements.at(movements[m]);
     const CmcStats stats = StatsOf(c, in.cmc->coordinate_names);
     const double worst_rms = *std::max_element(stats.tracking_rms_deg.begin(), stats.tracking_rms_deg.end());
-    const double worst_reserve = *std::max_element(stats.reserve_peak_Nm.begin(), stats.reserve_peak_Nm.end());
+    // The worst reserve of the coordinates the muscles drive; a locked one's is its lock's torque.
+    double worst_reserve = 0;
+    std::vector<std::string> locked;
+    for (size_t j = 0; j < in.cmc->coordinate_names.size(); ++j) {
+      if (c.IsLocked(in.cmc->coordinate_names[j])) {
+        locked.push_back(in.cmc->coordinate_names[j]);
+      } else {
+        worst_reserve = std::max(worst_reserve, stats.reserve_peak_Nm[j]);
+      }
+    }
     Figure f{id, title,
              "How closely the arm follows the prescribed joint angles (solid achieved, dashed desired), the tracking "
              "error and how much the penalised reserve actuators had to help; worst RMS error " +
-                 Fixed(worst_rms, 3) + "°, worst reserve peak " + Fixed(worst_reserve, 4) + " N·m.",
+                 Fixed(worst_rms, 3) + "°, worst reserve peak " + Fixed(worst_reserve, 4) + " N·m" +
+                 (locked.empty() ? std::string(".")
+                                 : " (" + Words(locked) + " locked: their reserve curves are the locks' torques)."),
              "", 0};
     GnuplotJob& job = set.Draw(f, "cmc.gp", 1000, 760);
     std::vector<std::pair<std::string, Eigen::VectorXd>> cols = {{"t", c.t}};

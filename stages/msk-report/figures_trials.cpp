@@ -198,9 +198,13 @@ std::vector<Figure> BaselineFigures(const ReportInputs& in, FigureSet& set) {
                                                                  {"baseline-muscle-ilc", "muscle-space ILC"}};
   Figure f{"baselines", "Baselines against the synergy ILC",
            "Whether learning in synergy space pays: orientation error per trial of the synergy ILC, feedback alone (no "
-           "learning) and ILC on the 16 excitations directly (open marks: failed insertion).",
+           "learning: its one trial is what every trial would be, drawn dashed across) and ILC on the 16 excitations "
+           "directly (open marks: failed insertion).",
            "", 0};
-  std::vector<std::string> files, labels, missing;
+  std::vector<std::string> files, labels, missing, flat, flat_lt;
+  int most_trials = 1;
+  for (const auto& [name, label] : runs)
+    if (const ConditionData* c = in.condition(name)) most_trials = std::max(most_trials, c->trials);
   for (const auto& [name, label] : runs) {
     const ConditionData* c = in.condition(name);
     if (!c) {
@@ -208,6 +212,13 @@ std::vector<Figure> BaselineFigures(const ReportInputs& in, FigureSet& set) {
       continue;
     }
     files.push_back(LearningData(set, "baseline_" + name + ".dat", *c));
+    // A single trial (feedback only: every trial is the same) gets a dashed level across.
+    const double level = c->curve.error.size() ? c->curve.error[0] * kDegPerRad : 0;
+    if (c->trials == 1) {
+      flat.push_back(set.Data("baseline_" + name + "_level.dat", {{"trial", (Eigen::VectorXd(2) << 1, most_trials).finished()},
+                                                                  {"error_deg", Eigen::VectorXd::Constant(2, level)}}));
+      flat_lt.push_back(std::to_string(files.size()));  // the line type of its curve
+    }
     labels.push_back("\"" + label + "\"");  // one word of gnuplot's word(), blanks and all
   }
   if (files.empty()) {
@@ -217,6 +228,8 @@ std::vector<Figure> BaselineFigures(const ReportInputs& in, FigureSet& set) {
     GnuplotJob& job = set.Draw(f, "baselines.gp", 1000, 420);
     job.Set("files", Words(files));
     job.Set("labels", Words(labels));
+    job.Set("levels", Words(flat));
+    job.Set("level_lts", Words(flat_lt));
   }
   out.push_back(f);
   return out;

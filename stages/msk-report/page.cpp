@@ -139,13 +139,26 @@ std::string CmcTable(const ReportInputs& in) {
   }
   for (const auto& [movement, m] : in.cmc->movements) header.push_back("reserve peak, " + Escape(movement) + " (N·m)");
   HtmlTable t(header, "narrow");
+  // A coordinate locked while CMC tracked a movement (cmc.basic_movements_locked) is held by
+  // its lock, whose torque sits in the reserve column: marked, so it does not read as a deficit.
+  bool any_locked = false;
   for (size_t j = 0; j < in.cmc->coordinate_names.size(); ++j) {
-    std::vector<std::string> row = {Code(in.cmc->coordinate_names[j])};
+    const std::string& name = in.cmc->coordinate_names[j];
+    std::vector<std::string> row = {Code(name)};
     for (const auto& s : stats) row.push_back(Fixed(s.tracking_rms_deg[j], 4));
-    for (const auto& s : stats) row.push_back(Fixed(s.reserve_peak_Nm[j], 5));
+    size_t i = 0;
+    for (const auto& [movement, m] : in.cmc->movements) {
+      const bool is_locked = m.IsLocked(name);
+      any_locked = any_locked || is_locked;
+      row.push_back(Fixed(stats[i++].reserve_peak_Nm[j], 5) + (is_locked ? " (locked)" : ""));
+    }
     t.Row(row);
   }
-  return "<h3>Tracking and reserves per coordinate</h3>\n" + t.str();
+  const std::string note = any_locked ? "<p class=\"caption\">(locked): the coordinate was locked while CMC tracked "
+                                        "that movement (<code>cmc.basic_movements_locked</code>, docs/cmc.md §2); the "
+                                        "reserve column holds the lock's torque, not a muscle deficit.</p>\n"
+                                      : "";
+  return "<h3>Tracking and reserves per coordinate</h3>\n" + t.str() + note;
 }
 
 std::string BaselineTable(const ReportInputs& in) {
@@ -192,7 +205,7 @@ std::string TimingTable(const ReportInputs& in, double report_wall_time_s) {
   const std::map<std::string, std::string> what = {
       {"msk-movements", "IK of each movement (movements.h5 ik_summary)"},
       {"msk-cmc", "CMC of each movement (activations.h5 summary)"},
-      {"msk-synergies", "synergies.h5 records no wall time"},
+      {"msk-synergies", "NNMF of both DoFs and the rank sweep (synergies.h5 summaries)"},
       {"msk-trials", "every ILC trial of every condition given (metrics)"}};
   for (const auto& [stage, time] : in.stage_wall_time_s)
     t.Row({Code(stage), time ? Fixed(*time, 2) : Badge("not recorded"), Escape(what.count(stage) ? what.at(stage) : "")});

@@ -226,6 +226,14 @@ const ConditionData* ReportInputs::condition(const std::string& name) const {
   return it == conditions.end() ? nullptr : &it->second;
 }
 
+bool CmcMovement::IsLocked(const std::string& coordinate) const {
+  const auto it = summary.find("locked_coordinates");
+  if (it == summary.end() || !it->is_array()) return false;
+  for (const auto& c : *it)
+    if (c.is_string() && c.get<std::string>() == coordinate) return true;
+  return false;
+}
+
 ReportInputs LoadReportInputs(const LoadRequest& request) {
   ReportInputs in;
   in.experiment = LoadExperiment(request.experiment);

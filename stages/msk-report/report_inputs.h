@@ -55,6 +55,9 @@ struct CmcMovement {
   Eigen::VectorXd t;                                   // [n] s
   Eigen::MatrixXd q, q_d, tracking_error, reserve;     // [n × 5] rad, rad, rad, N m
   nlohmann::json summary;                              // the movement's `summary` attribute
+  // Whether CMC held `coordinate` with a lock in this movement (summary locked_coordinates):
+  // its reserve column is then the lock's torque, not a muscle deficit.
+  bool IsLocked(const std::string& coordinate) const;
 };
 
 struct CmcData {
