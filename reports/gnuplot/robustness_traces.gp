@@ -5,7 +5,7 @@ set multiplot layout 2,1 margins px_l(80), px_r(110), px_b(62), px_t(16) spacing
 set key outside right top vertical title 'k off' font ',11'
 n = words(files)
 shade(i) = n > 1 ? (i - 1.0) / (n - 1.0) : 0.0
-set palette defined (0 '#08306b', 0.45 '#6a51a3', 0.75 '#c2185b', 1 '#e65100')
+set palette defined (0 '#08306b', 0.25 '#2171b5', 0.5 '#238b45', 0.75 '#d94801', 1 '#a50f15')
 unset colorbox
 set cbrange [0:1]
 set format x ''
