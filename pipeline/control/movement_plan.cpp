@@ -18,6 +18,20 @@ void Positive(double v, const std::string& field) {
 // Number of samples k·h ≤ duration (+1 for t = 0), tolerant to round-off in duration/h.
 int SamplesUpTo(double duration, double h) { return static_cast<int>(std::floor(duration / h + 1e-9)) + 1; }
 
+// IK errors with the movement's name: NumericalError prefixed, InputError at /movements/<name>.
+template <typename Solve>
+auto WithContext(const std::string& movement, Solve&& solve) {
+  try {
+    return solve();
+  } catch (const NumericalError& e) {
+    throw NumericalError("movement " + movement + ": " + e.what());
+  } catch (const InputError& e) {
+    throw InputError(e.file(), "/movements/" + movement, e.what());
+  }
+}
+
+const PoseVector kInitialWeight = (PoseVector() << 1, 1, 1, 1, 1, 0).finished();  // θz free
+
 }  // namespace
 
 void MovementPlanOptions::validate() const {
@@ -116,28 +130,29 @@ IkTargets PlanBasicMovement(const MovementPlanOptions& o, int axis, const PoseVe
   return t;
 }
 
+Movement SolveApproach(const PoseKinematics& kinematics, const MovementPlanOptions& options,
+                       const IkOptions& ik_options, const Eigen::VectorXd& seed, Eigen::VectorXd* initial_q) {
+  options.validate();
+  const Eigen::VectorXd q0 = WithContext("initial_state", [&] {
+    return SolvePoseIk(kinematics, options.initial_pose, kInitialWeight, seed, ik_options);
+  });
+  Movement approach;
+  approach.name = "approach";
+  approach.targets = WithContext("approach", [&] { return PlanApproach(options); });
+  approach.solution = WithContext("approach", [&] { return SolveTrajectoryIk(kinematics, approach.targets, q0, ik_options); });
+  if (initial_q) *initial_q = q0;
+  return approach;
+}
+
 MovementSet PlanMovements(const PoseKinematics& kinematics, const MovementPlanOptions& options,
                           const IkOptions& ik_options, const Eigen::VectorXd& seed) {
   options.validate();
   MovementSet set;
-  PoseVector initial_weight;
-  initial_weight << 1, 1, 1, 1, 1, 0;
-  auto with_context = [](const std::string& movement, auto&& solve) {
-    try {
-      return solve();
-    } catch (const NumericalError& e) {
-      throw NumericalError("movement " + movement + ": " + e.what());
-    } catch (const InputError& e) {
-      throw InputError(e.file(), "/movements/" + movement, e.what());
-    }
-  };
-  set.initial_q = with_context("initial_state", [&] {
-    return SolvePoseIk(kinematics, options.initial_pose, initial_weight, seed, ik_options);
-  });
+  Movement approach = SolveApproach(kinematics, options, ik_options, seed, &set.initial_q);
   PoseVector raised = options.initial_pose;
   raised[kPoseZ] += options.basic_start_lift;
-  set.basic_start_q = with_context("basic_start", [&] {
-    return SolvePoseIk(kinematics, raised, initial_weight, set.initial_q, ik_options);
+  set.basic_start_q = WithContext("basic_start", [&] {
+    return SolvePoseIk(kinematics, raised, kInitialWeight, set.initial_q, ik_options);
   });
   // Each basic movement starts at rest at its centre pose.
   auto centre_q = [&](const std::string& name, const BasicMovementOptions& b) -> Eigen::VectorXd {
@@ -145,24 +160,18 @@ MovementSet PlanMovements(const PoseKinematics& kinematics, const MovementPlanOp
     PoseVector centre = raised;
     centre[kPoseThetaX] = (*b.centre)[0];
     centre[kPoseThetaY] = (*b.centre)[1];
-    return with_context(name, [&] { return SolvePoseIk(kinematics, centre, initial_weight, set.basic_start_q, ik_options); });
+    return WithContext(name, [&] { return SolvePoseIk(kinematics, centre, kInitialWeight, set.basic_start_q, ik_options); });
   };
   set.theta_x_start_q = centre_q("theta_x", options.theta_x);
   set.theta_y_start_q = centre_q("theta_y", options.theta_y);
 
-  Movement approach;
-  approach.name = "approach";
-  approach.targets = with_context("approach", [&] { return PlanApproach(options); });
-  approach.solution = with_context("approach", [&] {
-    return SolveTrajectoryIk(kinematics, approach.targets, set.initial_q, ik_options);
-  });
   set.movements.push_back(std::move(approach));
   for (int axis : {static_cast<int>(kPoseThetaX), static_cast<int>(kPoseThetaY)}) {
     Movement m;
     m.name = axis == kPoseThetaX ? "theta_x" : "theta_y";
     const Eigen::VectorXd& q_b = axis == kPoseThetaX ? set.theta_x_start_q : set.theta_y_start_q;
     m.targets = PlanBasicMovement(options, axis, kinematics.Pose(q_b), q_b);
-    m.solution = with_context(m.name, [&] {
+    m.solution = WithContext(m.name, [&] {
       return SolveTrajectoryIk(kinematics, m.targets, q_b, ik_options);
     });
     set.movements.push_back(std::move(m));

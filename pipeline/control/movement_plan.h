@@ -107,6 +107,12 @@ struct MovementSet {
 Eigen::VectorXd LimitSpringMargins(const Eigen::MatrixXd& q, const Eigen::VectorXd& lower_limit,
                                    const Eigen::VectorXd& upper_limit);
 
+// The approach alone: q₀ = IK of the initial state from `seed`, then the approach's targets
+// and their trajectory IK from q₀ (what PlanMovements does first; msk-sweep re-solves it for
+// every start state). `initial_q` (optional) receives q₀. Errors as PlanMovements.
+Movement SolveApproach(const PoseKinematics& kinematics, const MovementPlanOptions& options,
+                       const IkOptions& ik_options, const Eigen::VectorXd& seed, Eigen::VectorXd* initial_q = nullptr);
+
 // Solves q₀ and q_b (single-pose IK from `seed`) and the three movements (trajectory IK).
 // IK errors (unreachable, NaN) propagate (NumericalError / InputError) with the movement's
 // name prefixed; basic movements that come too close to the hole → InputError.

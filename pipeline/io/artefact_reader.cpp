@@ -163,4 +163,15 @@ std::map<std::string, std::string> SortInputsByKind(const std::vector<std::strin
   return sorted;
 }
 
+void RequireSameExperimentSections(const ArtefactReader& a, const std::string& experiment) {
+  for (const InputFile& in : a.inputs()) {
+    if (in.role != "experiment") continue;
+    const InputFile now = DescribeInput("experiment", experiment, in.section);
+    if (now.sha256 != in.sha256)
+      throw InputError(a.path(), "/@inputs",
+                       "was made with another experiment section " + in.section + " (" + in.path + ") than " +
+                           experiment + "'s: re-run the upstream stage");
+  }
+}
+
 }  // namespace msk::io

@@ -79,6 +79,11 @@ std::map<std::string, std::string> SortInputsByKind(const std::vector<std::strin
                                                     const std::vector<std::string>& kinds,
                                                     const std::vector<std::string>& made_by, const std::string& tool);
 
+// The artefact must have been made from the same sections of the experiment file at
+// `experiment` as it records (role "experiment"): refuses e.g. synergies made with another
+// experiment's /synergies section (InputError naming the artefact and /@inputs).
+void RequireSameExperimentSections(const ArtefactReader& artefact, const std::string& experiment);
+
 // Recorded inputs whose digest no longer matches (or that are gone), as
 // "role (path): reason" lines.
 std::vector<std::string> StaleInputs(const std::vector<InputFile>& inputs);

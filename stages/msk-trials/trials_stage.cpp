@@ -19,6 +19,7 @@
 #include "pipeline/io/artefact_writer.h"
 #include "pipeline/io/hdf5_store.h"
 #include "pipeline/model/arm.h"
+#include "pipeline/sim/assembly_options.h"
 #include "pipeline/sim/assembly_trial.h"
 #include "pipeline/sim/trial_metrics.h"
 
@@ -36,19 +37,6 @@ Inputs SortInputs(const std::vector<std::string>& files) {
   return {sorted.at("synergies"), sorted.at("activations")};
 }
 
-// An upstream artefact must come from the same experiment sections as this run reads now
-// (refuses e.g. synergies made with another experiment's /synergies section).
-void RequireSameExperiment(const io::ArtefactReader& a, const std::string& experiment) {
-  for (const InputFile& in : a.inputs()) {
-    if (in.role != "experiment") continue;
-    const InputFile now = DescribeInput("experiment", experiment, in.section);
-    if (now.sha256 != in.sha256)
-      throw InputError(a.path(), "/@inputs",
-                       "was made with another experiment section " + in.section + " (" + in.path + ") than " +
-                           experiment + "'s: re-run the upstream stage");
-  }
-}
-
 struct Setup {
   Experiment experiment;
   Condition condition;
@@ -57,40 +45,14 @@ struct Setup {
   nlohmann::json config;
 };
 
-nlohmann::json GainsJson(const StageGains& g) {
-  return {{"K_fb", g.K_fb}, {"D_fb", g.D_fb}, {"K_ff", g.K_ff}, {"D_ff", g.D_ff}, {"alpha", g.alpha}, {"duration_s", g.duration}};
-}
-
 // Everything but W and G, which come from the artefacts and the arm.
 Setup MakeSetup(const TrialsRequest& r) {
   Setup s{LoadExperiment(r.experiment), {}, {}, 1, {}};
   s.condition = s.experiment.condition(r.condition);
+  s.controller = AssemblyOptionsFrom(s.experiment, s.condition);
+  s.trials = IlcTrialsOf(s.experiment, s.condition);
   const Experiment& e = s.experiment;
-  AssemblyControllerOptions& o = s.controller;
-  o.control_period = 1.0 / e.controller_rate;
-  const GainSet& gains = e.gains.at(s.condition.feedback);
-  o.plan.settle_duration = gains.settle.duration;
-  o.plan.rotate_duration = gains.rotate.duration;
-  o.plan.insert_duration = e.insert_duration;
-  o.plan.approach_timeout = e.trial_controller.approach_timeout;
-  o.law = ParseExcitationLaw(e.trial_controller.excitation_law);
-  o.insert_excitation = ParseInsertExcitation(e.trial_controller.insert_excitation);
-  o.gains = gains;
-  if (s.condition.controller == "feedback-only") {
-    // h_ff ≡ 0: no learning, so every trial would be the same: one is run.
-    for (StageGains* g : {&o.gains.settle, &o.gains.rotate}) g->K_ff = g->D_ff = 0;
-  }
-  s.trials = s.condition.controller == "feedback-only" ? 1 : e.ilc_trials;
-  o.feedback = ParseFeedbackKind(s.condition.feedback);
-  o.quantisation_step = e.quantisation_step;
-  o.u_L = e.u_L;
-  o.u_U = e.u_U;
-  o.hold.press_force = e.trial_controller.press_settle;
-  o.press_rotate = e.trial_controller.press_rotate;
-  o.press_insert = e.trial_controller.press_insert;
-  o.hold.stiffness = e.trial_controller.posture_stiffness;
-  o.hold.damping = e.trial_controller.posture_damping;
-  o.hold.reserve_optimal_torque = e.cmc.reserve_optimal_torque;
+  const AssemblyControllerOptions& o = s.controller;
   s.config = {{"experiment", StageConfig(e, "msk-trials")},
               {"condition",
                {{"name", s.condition.name},
@@ -98,38 +60,16 @@ Setup MakeSetup(const TrialsRequest& r) {
                 {"controller", s.condition.controller},
                 {"dysfunctional_muscles", s.condition.dysfunctional_muscles},
                 {"trials", s.trials}}},
-              {"controller",
-               {{"control_period_s", o.control_period},
-                {"excitation_law", ToString(o.law)},
-                {"insert_excitation", ToString(o.insert_excitation)},
-                {"settle", GainsJson(o.gains.settle)},
-                {"rotate", GainsJson(o.gains.rotate)},
-                {"insert_duration_s", o.plan.insert_duration},
-                {"approach_timeout_s", o.plan.approach_timeout},
-                {"u_L", o.u_L},
-                {"u_U", o.u_U},
-                {"press_N", {{"settle", o.hold.press_force}, {"rotate", o.press_rotate}, {"insert", o.press_insert}}},
-                {"posture_stiffness_per_s2", o.hold.stiffness},
-                {"posture_damping_per_s", o.hold.damping},
-                {"hold_reserve_optimal_torque_Nm", o.hold.reserve_optimal_torque},
-                {"integrator", {{"accuracy", o.integrator.accuracy}}}}}};
+              {"controller", AssemblyOptionsJson(o)}};
   return s;
 }
 
 // The state every trial starts from: the approach's first sample (at rest), fibers in
 // equilibrium.
 SimTK::State InitialState(const Arm& arm, const io::ArtefactReader& activations) {
-  const Eigen::MatrixXd q = activations.Matrix("/movements/approach/q");
-  const Eigen::MatrixXd A = activations.Matrix("/movements/approach/A");
-  const Eigen::MatrixXd U = activations.Matrix("/movements/approach/U");
-  SimTK::State s = arm.DefaultState();
-  arm.SetQ(s, q.row(0).transpose());
-  arm.SetQDot(s, Vector5d::Zero());
-  arm.SetActivations(s, A.col(0));
-  arm.SetExcitations(s, U.col(0));
-  if (arm.EquilibrateMuscles(s) > 0)
-    throw NumericalError(activations.path() + ": the approach's first sample has no fiber equilibrium");
-  return s;
+  return RestingStartState(arm, activations.Matrix("/movements/approach/q").row(0).transpose(),
+                           activations.Matrix("/movements/approach/A").col(0),
+                           activations.Matrix("/movements/approach/U").col(0), activations.path());
 }
 
 // The muscle-space baseline's map from the orientation error to the 16 excitations: each
@@ -229,8 +169,8 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
   const io::ArtefactReader activations(in.activations, "activations");
   activations.RequireInput("model", r.model);
   synergies.RequireInput("activations", in.activations);
-  RequireSameExperiment(activations, r.experiment);
-  RequireSameExperiment(synergies, r.experiment);
+  io::RequireSameExperimentSections(activations, r.experiment);
+  io::RequireSameExperimentSections(synergies, r.experiment);
 
   const std::unique_ptr<Arm> arm = Arm::Load(r.model);
   const std::vector<std::string> muscles = arm->muscle_names();
@@ -330,11 +270,7 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
     progress.Note("msk-trials: " + std::string(line));
   }
 
-  // Window tick j belongs to stage 2 while j·T < T2, to stage 3 after (AriePlanner).
-  std::vector<const StageGains*> gains_of_tick(static_cast<size_t>(N));
-  for (int j = 0; j < N; ++j)
-    gains_of_tick[static_cast<size_t>(j)] =
-        j * o.control_period < o.plan.settle_duration - 1e-9 ? &o.gains.settle : &o.gains.rotate;
+  const std::vector<const StageGains*> gains_of_tick = GainsOfTicks(o);
   LearningWindow previous;
   std::vector<nlohmann::json> metrics;
   for (int k = 1; k <= s.trials; ++k) {
