@@ -153,6 +153,10 @@ const std::vector<std::string>& ExperimentSectionsOf(const std::string& stage) {
       {"msk-trials", {"/controller", "/initial_state", "/task", "/excitation_limits", "/feedback", "/gains",
                       "/insert", "/ilc", "/dysfunction_sets", "/trial_controller", "/seed"}},
       {"msk-report", {"/name", "/description", "/conditions", "/task", "/ilc"}},
+      // The sweep re-solves the approach (movements, CMC) for each start and runs the trials'
+      // controller (docs/sweep.md §2).
+      {"msk-sweep", {"/controller", "/initial_state", "/task", "/movements", "/cmc", "/excitation_limits", "/feedback",
+                     "/gains", "/insert", "/ilc", "/dysfunction_sets", "/trial_controller", "/seed", "/sweep"}},
   };
   auto it = table.find(stage);
   if (it == table.end()) {
