@@ -26,7 +26,7 @@ STAGE_ARGS := --model $(MODEL) --experiment $(EXPERIMENT) --threads $(THREADS)
 have = $(wildcard stages/msk-$(1)/main.cpp)
 
 .PHONY: all deps build test test-unit test-integration test-regression demo bench clean FORCE \
-        movements cmc synergies trials report docs
+        movements cmc synergies trials report docs sweep
 
 all: build
 
@@ -84,11 +84,27 @@ $(OUT)/trials/%.h5: $(BIN)/msk-trials $(MODEL) $(OUT)/.config/trials.json $(OUT)
 # and gnuplot scripts are inputs too.
 REPORT_TRIALS := $(if $(call have,trials),$(TRIALS),$(wildcard $(TRIALS)))
 REPORT_FILES  := $(wildcard reports/*.html reports/*.css reports/gnuplot/*.gp)
+# A sweep, when there is one, gets its section in the report (make sweep makes it).
+REPORT_SWEEP  ?= $(wildcard $(OUT)/sweep.h5)
 
 $(OUT)/report/index.html: $(BIN)/msk-report $(OUT)/.config/report.json $(REPORT_TRIALS) $(REPORT_FILES) \
-                          $(OUT)/movements.h5 $(OUT)/activations.h5 $(OUT)/synergies.h5
+                          $(OUT)/movements.h5 $(OUT)/activations.h5 $(OUT)/synergies.h5 $(REPORT_SWEEP)
 	$(BIN)/msk-report $(STAGE_ARGS) --in $(OUT)/movements.h5 $(OUT)/activations.h5 $(OUT)/synergies.h5 \
-	  $(REPORT_TRIALS) --out $(OUT)/report
+	  $(REPORT_TRIALS) $(REPORT_SWEEP) --out $(OUT)/report
+
+# The sweep (docs/sweep.md): the learned controllers of the feedback kinds its /sweep uses,
+# over start states and random dysfunction sets; then the report with its sweep section.
+# Not part of the demo (about 15-25 min on 2 cores for paper.json).
+SWEEP_FEEDBACK := $(shell $(PY) -c 'import json,sys; s=json.load(open(sys.argv[1])).get("sweep"); print(" ".join(sorted({f for f in s["start_grid"]["feedback"] if s["start_grid"]["controller"]["kind"] == "learned"} | ({s["robustness"]["feedback"]} if s["robustness"]["controller"]["kind"] == "learned" else set()))) if s else "")' $(EXPERIMENT) 2>/dev/null)
+SWEEP_TRIALS   := $(SWEEP_FEEDBACK:%=$(OUT)/trials/%.h5)
+
+$(OUT)/sweep.h5: $(BIN)/msk-sweep $(MODEL) $(OUT)/.config/sweep.json $(OUT)/synergies.h5 $(SWEEP_TRIALS)
+	$(BIN)/msk-sweep $(STAGE_ARGS) --in $(OUT)/synergies.h5 $(SWEEP_TRIALS) --out $@
+
+sweep: build $(OUT)/sweep.h5
+	@$(MAKE) --no-print-directory $(OUT)/report/index.html
+	@echo; echo "sweep: $(OUT)/sweep.h5, report: $(OUT)/report/index.html"; \
+	 [ -e $(OUT)/report/sweep_table.txt ] && cat $(OUT)/report/sweep_table.txt; true
 
 movements: build $(OUT)/movements.h5
 cmc: build $(OUT)/activations.h5

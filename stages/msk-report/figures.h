@@ -56,6 +56,7 @@ std::vector<Figure> AssemblyFigures(const ReportInputs& in, FigureSet& set);
 std::vector<Figure> LearningFigures(const ReportInputs& in, FigureSet& set);
 std::vector<Figure> RobustnessFigures(const ReportInputs& in, FigureSet& set);
 std::vector<Figure> BaselineFigures(const ReportInputs& in, FigureSet& set);
+std::vector<Figure> SweepFigures(const ReportInputs& in, FigureSet& set);  // none without a sweep
 
 // Shared by the figure files: "%.*f"; words joined by blanks; a figure not drawn.
 std::string Fixed(double value, int decimals);

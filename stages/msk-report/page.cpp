@@ -5,6 +5,7 @@
 
 #include "stages/msk-report/gnuplot.h"
 #include "stages/msk-report/html.h"
+#include "stages/msk-report/sweep_claims.h"
 
 namespace msk::stage::report {
 namespace {
@@ -200,13 +201,15 @@ std::string TimingTable(const ReportInputs& in, double report_wall_time_s) {
   return t.str();
 }
 
-std::string Nav() {
+std::string Nav(bool sweep) {
   const std::pair<const char*, const char*> items[] = {
       {"key", "Key results"},      {"conditions", "Conditions"}, {"synergies", "Synergies"},
       {"cmc", "CMC"},              {"assembly", "Assembly"},     {"learning", "Learning"},
-      {"robustness", "Robustness"}, {"baselines", "Baselines"},  {"provenance", "Provenance"}};
+      {"robustness", "Robustness"}, {"baselines", "Baselines"},  {"sweep", "Sweep"},
+      {"provenance", "Provenance"}};
   std::string out = "<nav>";
-  for (const auto& [id, label] : items) out += "<a href=\"#" + std::string(id) + "\">" + label + "</a>";
+  for (const auto& [id, label] : items)
+    if (sweep || std::string(id) != "sweep") out += "<a href=\"#" + std::string(id) + "\">" + label + "</a>";
   return out + "</nav>";
 }
 
@@ -214,7 +217,7 @@ std::string Nav() {
 
 std::vector<std::string> ReferencedFigures(const PageSections& s) {
   std::vector<std::string> out;
-  for (const auto* list : {&s.synergies, &s.cmc, &s.assembly, &s.learning, &s.robustness, &s.baselines})
+  for (const auto* list : {&s.synergies, &s.cmc, &s.assembly, &s.learning, &s.robustness, &s.baselines, &s.sweep})
     for (const auto& f : *list)
       if (f.drawn()) out.push_back(f.file());
   return out;
@@ -250,6 +253,12 @@ std::string RenderPage(const ReportInputs& in, const PageSections& figs, const s
                   "takes over (stage 2).",
                   Figures(figs.robustness));
   body += Section("baselines", "Baselines", "", Figures(figs.baselines) + BaselineTable(in));
+  // The sweep is optional (make sweep, not the demo): its section only when one is given.
+  if (in.sweep)
+    body += Section("sweep", "Success region and robustness over random sets (msk-sweep)",
+                    "Start states around the hole and random sets of dysfunctional muscles, each run with the controller the "
+                    "experiment's <code>/sweep</code> names (docs/sweep.md).",
+                    PaperTable(SweepComparison(in)) + Figures(figs.sweep));
   body += Section("provenance", "Provenance and wall time", "",
                   ProvenanceHtml(in, provenance) + "<h3>Wall time per stage</h3>\n" + TimingTable(in, report_wall_time_s));
 
@@ -260,7 +269,7 @@ std::string RenderPage(const ReportInputs& in, const PageSections& figs, const s
                       {{"title", "msk report — " + Escape(e.name)},
                        {"css", ReadTextFile(dir + "/report.css")},
                        {"header", header},
-                       {"nav", Nav()},
+                       {"nav", Nav(in.sweep.has_value())},
                        {"body", body},
                        {"footer", "<footer>" + Escape(provenance.created_by) + " · summary.json next to this page holds the "
                                   "numbers (schemas/summary.schema.json)</footer>"}},

@@ -15,7 +15,7 @@
 namespace msk::stage::report {
 
 struct PageSections {
-  std::vector<Figure> synergies, cmc, assembly, learning, robustness, baselines;
+  std::vector<Figure> synergies, cmc, assembly, learning, robustness, baselines, sweep;
 };
 
 // The report's own provenance: what it was made from (artefacts, experiment

@@ -240,8 +240,9 @@ ReportInputs LoadReportInputs(const LoadRequest& request) {
   std::map<std::string, std::string> given_by_kind;         // upstream kinds only
   for (const auto& f : request.inputs) {
     const std::string kind = io::DetectArtefactKind(io::LoadHdf5RootAttributes(f), f);
-    if (kind != "movements" && kind != "activations" && kind != "synergies" && kind != "trials")
-      throw InputError(f, "/@schema", "msk-report reads movements, activations, synergies and trials artefacts, not msk." + kind);
+    if (kind != "movements" && kind != "activations" && kind != "synergies" && kind != "trials" && kind != "sweep")
+      throw InputError(f, "/@schema",
+                       "msk-report reads movements, activations, synergies, trials and sweep artefacts, not msk." + kind);
     if (kind != "trials") {
       if (given_by_kind.count(kind))
         throw InputError(f, "--in", "two msk." + kind + " inputs given (" + given_by_kind[kind] + " and " + f + ")");
@@ -270,6 +271,9 @@ ReportInputs LoadReportInputs(const LoadRequest& request) {
     } else if (kind == "synergies") {
       in.synergies = ReadSynergies(r);
       in.artefacts.push_back(Describe(r, kind));
+    } else if (kind == "sweep") {
+      in.sweep = ReadSweep(r);
+      in.artefacts.push_back(Describe(r, kind));
     } else {
       ConditionData c = ReadCondition(r, in.experiment, in.expected_conditions);
       if (condition_files.count(c.name))
@@ -293,6 +297,7 @@ ReportInputs LoadReportInputs(const LoadRequest& request) {
     const std::vector<std::string> upstream = {"movements", "activations", "synergies"};
     const auto u = std::find(upstream.begin(), upstream.end(), a.role);
     if (u != upstream.end()) return static_cast<long>(u - upstream.begin());
+    if (a.role == "sweep") return 3 + static_cast<long>(in.expected_conditions.size());  // made from the trials
     const auto c = std::find(in.expected_conditions.begin(), in.expected_conditions.end(), a.role.substr(a.role.find(' ') + 1));
     return 3 + static_cast<long>(c - in.expected_conditions.begin());
   };

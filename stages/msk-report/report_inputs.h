@@ -27,6 +27,10 @@
 #include "pipeline/core/experiment.h"
 #include "pipeline/core/provenance.h"
 
+namespace msk::io {
+class ArtefactReader;
+}
+
 namespace msk::stage::report {
 
 // The two baseline controllers the page compares with the synergy ILC; they are
@@ -108,12 +112,29 @@ struct ConditionData {
   double wall_time_s = 0;  // sum over trials
 };
 
+// msk-sweep's result (sweep.h5), per point in grid order, SI; the last trial of each point.
+struct SweepData {
+  std::vector<std::int64_t> part;           // 0 reference, 1 start grid, 2 robustness
+  std::vector<std::string> feedback, controller, status;
+  std::vector<std::int64_t> trials, inside_mouth, success;
+  Eigen::VectorXd tilt, direction;          // rad
+  Eigen::MatrixXd lowest_point, start_pose; // [n × 2], [n × 6]
+  Eigen::VectorXd dysfunctional_count;      // [n]
+  Eigen::VectorXd depth, error, penetration;  // [n] m, rad, m (NaN: no trial ran)
+  double peg_radius = 0, hole_radius = 0;
+  int size() const { return static_cast<int>(part.size()); }
+  // A trial ran from the point (the start was reached and its approach worked).
+  bool reached(int i) const { return status[static_cast<size_t>(i)] != "start-unreachable" && status[static_cast<size_t>(i)] != "approach-failed"; }
+};
+SweepData ReadSweep(const io::ArtefactReader& sweep);  // report_sweep_inputs.cpp
+
 struct ReportInputs {
   Experiment experiment;
   std::optional<std::map<std::string, MovementTarget>> movements;
   std::optional<CmcData> cmc;
   std::optional<SynergyData> synergies;
   std::map<std::string, ConditionData> conditions;  // by condition name
+  std::optional<SweepData> sweep;
   std::vector<std::string> expected_conditions;     // the experiment's, then the baselines
   std::vector<ArtefactInfo> artefacts;              // upstream first, then conditions in experiment order
   std::map<std::string, std::optional<double>> stage_wall_time_s;  // "msk-cmc" -> s (nullopt: not recorded)

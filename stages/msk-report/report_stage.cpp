@@ -17,6 +17,7 @@
 #include "stages/msk-report/page.h"
 #include "stages/msk-report/report_inputs.h"
 #include "stages/msk-report/summary.h"
+#include "stages/msk-report/sweep_claims.h"
 
 namespace msk::stage::report {
 namespace fs = std::filesystem;
@@ -136,6 +137,7 @@ ReportResult RunReport(const ReportRequest& r, Progress& progress) {
   figures.learning = LearningFigures(in, set);
   figures.robustness = RobustnessFigures(in, set);
   figures.baselines = BaselineFigures(in, set);
+  figures.sweep = SweepFigures(in, set);
   RunGnuplot({set.jobs().begin(), set.jobs().end()}, work.path, r.threads);
   progress.Advance(1, std::to_string(set.jobs().size()) + " figures");
 
@@ -143,6 +145,7 @@ ReportResult RunReport(const ReportRequest& r, Progress& progress) {
   WriteText(build.path + "/summary.json", SummaryText(summary, in) + "\n");
   WriteText(build.path + "/index.html", RenderPage(in, figures, paper, prov, elapsed()));
   WriteText(build.path + "/key_table.txt", result.key_table);
+  if (in.sweep) WriteText(build.path + "/sweep_table.txt", SweepTableText(SweepComparison(in)));
   WriteText(build.path + "/provenance.json", prov_json.dump(2) + "\n");
   ReplaceDirectoryAtomically(build.path, out);
   build.path.clear();  // published
