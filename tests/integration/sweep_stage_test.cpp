@@ -238,7 +238,7 @@ TEST_F(SweepStage, SlurmJobArrayMergesToTheLocalUnshardedRun) {
   const std::string start = ShellQuote(kSlurm + "/local_cluster.sh") + " start " + ShellQuote(cluster) + " > " +
                             ShellQuote(File("cluster.out")) + " 2> " + ShellQuote(File("cluster.err"));
   if (std::system(start.c_str()) != 0) {
-    // Printed, and reported as skipped by ctest (SKIP_REGULAR_EXPRESSION): never a silent pass.
+    // Printed, and reported as skipped by ctest (gtest_discover_tests sets SKIP_REGULAR_EXPRESSION): never a silent pass.
     GTEST_SKIP() << "Slurm could not start on this machine: " << testing::Slurp(File("cluster.err"));
   }
   struct Stop {
