@@ -106,11 +106,13 @@ sweep: build $(OUT)/sweep.h5
 	@echo; echo "sweep: $(OUT)/sweep.h5, report: $(OUT)/report/index.html"; \
 	 [ -e $(OUT)/report/sweep_table.txt ] && cat $(OUT)/report/sweep_table.txt; true
 
-movements: build $(OUT)/movements.h5
-cmc: build $(OUT)/activations.h5
-synergies: build $(OUT)/synergies.h5
-trials: build $(TRIALS)
-report: build $(OUT)/report/index.html
+# Each goal builds first, then makes its artefacts in a sub-make: as plain prerequisites
+# `make -j2 synergies` ran a stage while the full build was still linking its binary.
+movements: build ; @$(MAKE) --no-print-directory $(OUT)/movements.h5
+cmc: build ; @$(MAKE) --no-print-directory $(OUT)/activations.h5
+synergies: build ; @$(MAKE) --no-print-directory $(OUT)/synergies.h5
+trials: build ; @$(MAKE) --no-print-directory $(TRIALS)
+report: build ; @$(MAKE) --no-print-directory $(OUT)/report/index.html
 
 # The demo runs every stage that exists so far, in pipeline order.
 DEMO_GOALS := $(if $(call have,movements),$(OUT)/movements.h5) \

@@ -63,6 +63,10 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
     slot->duration = b.at("duration_s").get<double>();
     slot->centre = {b.at("centre_deg")[0].get<double>() * kDeg, b.at("centre_deg")[1].get<double>() * kDeg};
   }
+  if (mv.contains("basic_position_mm")) {
+    const auto& p = mv.at("basic_position_mm");
+    e.basic_position = std::array<double, 3>{p[0].get<double>() * kMm, p[1].get<double>() * kMm, p[2].get<double>() * kMm};
+  }
   const auto& ik = mv.at("inverse_kinematics");
   e.ik.position_weight = ik.at("position_weight_per_m");
   e.ik.orientation_weight = ik.at("orientation_weight_per_rad");
@@ -96,6 +100,7 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   }
   e.insert_duration = doc.at("/insert/duration_s"_json_pointer);
   e.ilc_trials = doc.at("/ilc/trials"_json_pointer);
+  if (doc.at("ilc").contains("q_filter_hz")) e.ilc_q_filter_hz = doc.at("/ilc/q_filter_hz"_json_pointer).get<double>();
   for (auto it = doc.at("dysfunction_sets").begin(); it != doc.at("dysfunction_sets").end(); ++it)
     e.dysfunction_sets[std::stoi(it.key())] = it.value().get<std::vector<std::string>>();
 

@@ -92,6 +92,8 @@ struct Experiment {
   double approach_speed = 0;               // m/s
   double approach_stop_above_contact = 0;  // m
   BasicMovementConfig theta_x, theta_y;
+  // Where the basic movements are centred (m, hole frame); nullopt = initial_position.
+  std::optional<std::array<double, 3>> basic_position;
   InverseKinematicsConfig ik;
   CmcConfig cmc;
   SynergyConfig synergies;
@@ -100,6 +102,7 @@ struct Experiment {
   std::map<std::string, GainSet> gains;  // "high-precision", "low-precision"
   double insert_duration = 0;            // s
   int ilc_trials = 0;
+  std::optional<double> ilc_q_filter_hz;  // Q-filter cutoff (iterative_learning.h); nullopt = none
   std::map<int, std::vector<std::string>> dysfunction_sets;
   std::vector<Condition> conditions;
   TrialControllerConfig trial_controller;
