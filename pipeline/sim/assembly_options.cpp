@@ -2,6 +2,7 @@
 
 #include "pipeline/sim/assembly_options.h"
 
+#include "pipeline/control/iterative_learning.h"
 #include "pipeline/core/error.h"
 
 namespace msk {
@@ -67,6 +68,13 @@ std::vector<const StageGains*> GainsOfTicks(const AssemblyControllerOptions& o) 
   for (int j = 0; j < N; ++j)
     gains[static_cast<size_t>(j)] = j * o.control_period < o.plan.settle_duration - 1e-9 ? &o.gains.settle : &o.gains.rotate;
   return gains;
+}
+
+Eigen::MatrixXd NextFeedforward(const LearningWindow& previous, const std::vector<const StageGains*>& gains_of_tick,
+                                const AssemblyControllerOptions& o, int trial, std::optional<double> q_filter_hz) {
+  Eigen::MatrixXd h_ff = LearnFeedforward(previous.h_ff, previous.e, previous.edot, gains_of_tick, o.G, trial);
+  if (q_filter_hz) h_ff = ZeroPhaseLowPass(h_ff, *q_filter_hz, o.control_period);
+  return h_ff;
 }
 
 SimTK::State RestingStartState(const Arm& arm, const Vector5d& q, const Eigen::VectorXd& activations,

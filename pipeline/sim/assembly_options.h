@@ -8,6 +8,8 @@
 //   IlcTrialsOf           trials of the condition (/ilc/trials; 1 for feedback-only: identical);
 //   GainsOfTicks          the stage gains of each learning-window tick (Eq. 33–34 use them):
 //                         tick j is stage 2's while j·T < T2, stage 3's after (AriePlanner);
+//   NextFeedforward       h_ff of trial k ≥ 2 from trial k−1's learning window (Eq. 33–34), then
+//                         the experiment's Q-filter when it has one (iterative_learning.h);
 //   RestingStartState     the state a trial starts from: joint angles q, activations and
 //                         excitations at rest (q̇ = 0), fibers in equilibrium (Eq. 4).
 #pragma once
@@ -17,6 +19,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +36,9 @@ nlohmann::json AssemblyOptionsJson(const AssemblyControllerOptions& options);
 int IlcTrialsOf(const Experiment& experiment, const Condition& condition);
 
 std::vector<const StageGains*> GainsOfTicks(const AssemblyControllerOptions& options);
+
+Eigen::MatrixXd NextFeedforward(const LearningWindow& previous, const std::vector<const StageGains*>& gains_of_tick,
+                                const AssemblyControllerOptions& options, int trial, std::optional<double> q_filter_hz);
 
 // NumericalError (prefixed with `where`) when a fiber has no equilibrium.
 SimTK::State RestingStartState(const Arm& arm, const Vector5d& q, const Eigen::VectorXd& activations,

@@ -6,7 +6,6 @@
 #include <memory>
 
 #include "pipeline/control/arm_plant.h"
-#include "pipeline/control/iterative_learning.h"
 #include "pipeline/core/error.h"
 #include "pipeline/kinematics/arm_kinematics.h"
 #include "pipeline/model/arm.h"
@@ -97,7 +96,7 @@ SweepPointResult RunSweepPoint(const SweepPoint& point, const SweepContext& c) {
     if (point.controller.learned)
       h_ff = c.learned_h_ff.at(point.feedback);
     else if (k > 1)
-      h_ff = LearnFeedforward(previous.h_ff, previous.e, previous.edot, gains_of_tick, o.G, k);  // Eq. 33–34
+      h_ff = NextFeedforward(previous, gains_of_tick, o, k, c.experiment.ilc_q_filter_hz);  // Eq. 33–34, Q
     AssemblyTrialResult trial;
     try {
       trial = RunAssemblyTrial(*trial_arm, stage1, o, h_ff, u0);

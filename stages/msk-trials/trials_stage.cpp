@@ -282,8 +282,7 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
     }
     Eigen::MatrixXd h_ff = Eigen::MatrixXd::Zero(N, o.W.cols());
     if (k > 1) {
-      h_ff = LearnFeedforward(previous.h_ff, previous.e, previous.edot, gains_of_tick, o.G, k);  // Eq. 33–34
-      if (s.experiment.ilc_q_filter_hz) h_ff = ZeroPhaseLowPass(h_ff, *s.experiment.ilc_q_filter_hz, o.control_period);
+      h_ff = NextFeedforward(previous, gains_of_tick, o, k, s.experiment.ilc_q_filter_hz);  // Eq. 33–34, Q
     }
     AssemblyTrialResult trial = RunAssemblyTrial(*arm, approach, o, h_ff, u0);
     const AssemblyTrialMetrics m = ComputeTrialMetrics(trial, s.experiment.success_depth, arm->geometry().hole_radius - arm->geometry().peg_radius);
