@@ -101,10 +101,15 @@ SWEEP_TRIALS   := $(SWEEP_FEEDBACK:%=$(OUT)/trials/%.h5)
 $(OUT)/sweep.h5: $(BIN)/msk-sweep $(MODEL) $(OUT)/.config/sweep.json $(OUT)/synergies.h5 $(SWEEP_TRIALS)
 	$(BIN)/msk-sweep $(STAGE_ARGS) --in $(OUT)/synergies.h5 $(SWEEP_TRIALS) --out $@
 
-sweep: build $(OUT)/sweep.h5
-	@$(MAKE) --no-print-directory $(OUT)/report/index.html
-	@echo; echo "sweep: $(OUT)/sweep.h5, report: $(OUT)/report/index.html"; \
-	 [ -e $(OUT)/report/sweep_table.txt ] && cat $(OUT)/report/sweep_table.txt; true
+# Its report needs only what the sweep needs (the conditions it did not run show as missing);
+# out/report/ gets the sweep section too once sweep.h5 exists (REPORT_SWEEP).
+$(OUT)/sweep-report/index.html: $(BIN)/msk-report $(OUT)/.config/report.json $(OUT)/sweep.h5 $(REPORT_FILES) \
+                                $(OUT)/movements.h5 $(OUT)/activations.h5 $(OUT)/synergies.h5 $(SWEEP_TRIALS)
+	$(BIN)/msk-report $(STAGE_ARGS) --in $(OUT)/movements.h5 $(OUT)/activations.h5 $(OUT)/synergies.h5 \
+	  $(SWEEP_TRIALS) $(OUT)/sweep.h5 --out $(OUT)/sweep-report
+
+sweep: build $(OUT)/sweep-report/index.html
+	@echo; echo "sweep: $(OUT)/sweep.h5, report: $(OUT)/sweep-report/index.html#sweep"; cat $(OUT)/sweep-report/sweep_table.txt
 
 # Each goal builds first, then makes its artefacts in a sub-make: as plain prerequisites
 # `make -j2 synergies` ran a stage while the full build was still linking its binary.
