@@ -77,7 +77,7 @@ TEST(ExpandSweep, ListsReferenceGridAndRobustnessInOrder) {
   Experiment e = LoadExperiment(kPaper);
   const SweepConfig c = SweepConfigFrom(e, 16);
   const std::vector<SweepPoint> points = ExpandSweep(e, c, kR, kHole, 16);
-  const int per_map = 29;  // 15 mm lattice within 37.65 + 7.5 mm: i² + j² ≤ 9 (hand count)
+  const int per_map = 21;  // 20 mm lattice within 37.65 + 7.5 mm: i² + j² ≤ 5 (hand count)
   const size_t grid = per_map * c.tilts.size() * c.directions.size() * c.grid_feedback.size();
   const size_t robust = c.dysfunctional_counts.size() * static_cast<size_t>(c.sets_per_count);
   ASSERT_EQ(points.size(), c.grid_feedback.size() + grid + robust);
@@ -105,7 +105,7 @@ TEST(ExpandSweep, ListsReferenceGridAndRobustnessInOrder) {
     EXPECT_EQ(p.arm_pose.tail<4>(), p.start_pose.tail<4>());
     inside += p.start.lowest_point.norm() < kHole;
   }
-  EXPECT_EQ(inside, 21 * static_cast<int>(grid / per_map));  // i² + j² ≤ 6: the band holds 8 of 29
+  EXPECT_EQ(inside, 9 * static_cast<int>(grid / per_map));  // i² + j² ≤ 2: the band holds 12 of 21
   // Robustness: from the shipped start, sets_per_count distinct sets of each k.
   std::map<int, std::set<std::vector<int>>> sets;
   for (const SweepPoint& p : points) {
