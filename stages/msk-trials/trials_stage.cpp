@@ -302,11 +302,18 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
 
   Eigen::VectorXd err(s.trials), err2(s.trials), err3(s.trials), depth(s.trials), pen(s.trials);
   std::vector<std::int64_t> success(static_cast<size_t>(s.trials));
+  // A trial that stopped before a stage has no error for it: NaN in metrics, null in its JSON
+  // (JSON has no NaN), NaN again in the learning curve. get<double>() on null used to throw
+  // after every trial had run.
+  const auto error_rad = [](const nlohmann::json& m, const char* key) {
+    const nlohmann::json& v = m.at(key);
+    return v.is_null() ? std::nan("") : v.get<double>() / kDeg;
+  };
   for (int k = 0; k < s.trials; ++k) {
     const nlohmann::json& m = metrics[static_cast<size_t>(k)];
-    err[k] = m.at("mean_orientation_error_deg").get<double>() / kDeg;
-    err2[k] = m.at("mean_orientation_error_settle_deg").get<double>() / kDeg;
-    err3[k] = m.at("mean_orientation_error_rotate_deg").get<double>() / kDeg;
+    err[k] = error_rad(m, "mean_orientation_error_deg");
+    err2[k] = error_rad(m, "mean_orientation_error_settle_deg");
+    err3[k] = error_rad(m, "mean_orientation_error_rotate_deg");
     depth[k] = m.at("insertion_depth_mm").get<double>() * 1e-3;
     pen[k] = m.at("max_penetration_mm").get<double>() * 1e-3;
     success[static_cast<size_t>(k)] = m.at("success").get<bool>() ? 1 : 0;
