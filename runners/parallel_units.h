@@ -13,9 +13,7 @@
 // checkpoint, so nothing already computed is lost.
 #pragma once
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <exception>
 #include <functional>
@@ -25,6 +23,7 @@
 #include <vector>
 
 #include "pipeline/core/progress.h"
+#include "pipeline/core/thread_arena.h"
 
 namespace msk::runners {
 
@@ -38,7 +37,7 @@ void RunUnits(const std::vector<std::string>& units, const std::set<std::string>
   if (todo.size() < units.size()) progress.Advance(static_cast<long>(units.size() - todo.size()), "(from checkpoint)");
   std::mutex store_mutex;
   std::exception_ptr failure;
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  ThreadArena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(size_t{0}, todo.size(), size_t{1}, [&](size_t i) {
       {

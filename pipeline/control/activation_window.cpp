@@ -5,16 +5,17 @@
 #include <string>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 
 void ActivationDynamics::validate() const {
-  if (!(activation_time_constant > 0) || !std::isfinite(activation_time_constant))
-    throw InputError("", "activation_time_constant", "expected a time constant > 0 s");
-  if (!(deactivation_time_constant > 0) || !std::isfinite(deactivation_time_constant))
-    throw InputError("", "deactivation_time_constant", "expected a time constant > 0 s");
-  if (!(minimum_activation >= 0 && minimum_activation < 1))
-    throw InputError("", "minimum_activation", "expected 0 <= a_min < 1");
+  RequireInput(activation_time_constant > 0, "activation_time_constant", "a time constant > 0 s",
+               activation_time_constant);
+  RequireInput(deactivation_time_constant > 0, "deactivation_time_constant", "a time constant > 0 s",
+               deactivation_time_constant);
+  RequireInput(minimum_activation >= 0 && minimum_activation < 1, "minimum_activation", "0 <= a_min < 1",
+               minimum_activation);
 }
 
 namespace {

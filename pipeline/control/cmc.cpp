@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 namespace {
@@ -100,17 +101,17 @@ void FitWindowForceModel(const CmcPlant& plant, const Eigen::VectorXd& activatio
 }  // namespace
 
 void CmcOptions::validate() const {
-  if (!(window > 0) || !std::isfinite(window)) throw InputError("", "window", "expected a look-ahead window > 0 s");
-  if (!(kp >= 0) || !std::isfinite(kp)) throw InputError("", "kp", "expected a gain >= 0");
-  if (!(kv >= 0) || !std::isfinite(kv)) throw InputError("", "kv", "expected a gain >= 0");
-  if (!(reserve_optimal_torque > 0) || !std::isfinite(reserve_optimal_torque))
-    throw InputError("", "reserve_optimal_torque", "expected an optimal torque > 0 N m");
-  if (!(max_reserve_torque > 0)) throw InputError("", "max_reserve_torque", "expected a torque > 0 N m");
-  if (initial_iterations < 1) throw InputError("", "initial_iterations", "expected an integer >= 1");
-  if (!(lock_optimal_torque > 0) || !std::isfinite(lock_optimal_torque))
-    throw InputError("", "lock_optimal_torque", "expected an optimal torque > 0 N m");
+  RequireInput(window > 0, "window", "a look-ahead window > 0 s", window);
+  RequireInput(kp >= 0, "kp", "a gain >= 0", kp);
+  RequireInput(kv >= 0, "kv", "a gain >= 0", kv);
+  RequireInput(reserve_optimal_torque > 0, "reserve_optimal_torque", "an optimal torque > 0 N m",
+               reserve_optimal_torque);
+  RequireInput(max_reserve_torque > 0, "max_reserve_torque", "a torque > 0 N m", max_reserve_torque);
+  RequireInputCount(initial_iterations >= 1, "initial_iterations", "an integer >= 1", initial_iterations);
+  RequireInput(lock_optimal_torque > 0, "lock_optimal_torque", "an optimal torque > 0 N m", lock_optimal_torque);
   for (int c : locked_coordinates)
-    if (c < 0) throw InputError("", "locked_coordinates", "expected coordinate indices >= 0");
+    RequireInputCount(c >= 0, "locked_coordinates", "coordinate indices >= 0", c);
+  RequireInputCount(force_refits >= 0, "force_refits", "a count >= 0", force_refits);
   optimizer.validate();
 }
 
@@ -245,7 +246,7 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
     r.kkt_residual[k] = so.kkt_residual;
     s.total_iterations += so.iterations;
     s.max_window_iterations = std::max(s.max_window_iterations, so.iterations);
-    s.nonconverged_windows += so.converged ? 0 : 1;
+    s.nonconverged_windows += so.outcome.converged() ? 0 : 1;
     s.worst_kkt_residual = std::max(s.worst_kkt_residual, so.kkt_residual);
 
     if (k + 1 < n) plant.Advance(so.excitation, so.reserve_torque, h);
@@ -255,7 +256,12 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
     if (progress) progress(k + 1, n);
   }
 
-  s.status = "complete";
+  s.outcome = s.nonconverged_windows == 0
+                  ? Outcome::Converged("every window's static optimisation converged (worst KKT residual " +
+                                       FormatNumber(s.worst_kkt_residual) + ")")
+                  : Outcome::NotConverged(std::to_string(s.nonconverged_windows) + " of " + std::to_string(n) +
+                                          " windows' static optimisation did not converge (worst KKT residual " +
+                                          FormatNumber(s.worst_kkt_residual) + ")");
   s.rms_error = (r.tracking_error.array().square().colwise().sum() / n).sqrt().transpose();
   s.peak_error = r.tracking_error.cwiseAbs().colwise().maxCoeff().transpose();
   s.peak_reserve = r.reserve_torque.cwiseAbs().colwise().maxCoeff().transpose();

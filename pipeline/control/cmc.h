@@ -58,6 +58,7 @@
 
 #include "pipeline/control/cmc_plant.h"
 #include "pipeline/control/static_optimization.h"
+#include "pipeline/core/outcome.h"
 
 namespace msk {
 
@@ -99,7 +100,10 @@ struct CmcOptions {
 };
 
 struct CmcSummary {
-  std::string status;                  // "complete"
+  // Converged when every window's static optimisation converged (StaticOptimizationResult's
+  // outcome); NoConvergence names how many did not and the worst KKT residual. A run that
+  // cannot go on (infeasible window, plant failure) throws instead.
+  Outcome outcome;
   Eigen::VectorXd rms_error;           // per DoF, RMS of q_d − q over the samples [rad]
   Eigen::VectorXd peak_error;          // per DoF, max |q_d − q| [rad]
   Eigen::VectorXd peak_reserve;        // per DoF, max |τ_res| [N·m]

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 namespace {
@@ -49,16 +50,27 @@ void CheckFinite(const Eigen::MatrixXd& m, const char* field) {
   if (!m.allFinite()) throw InputError("", field, "expected finite numbers");
 }
 
+// The header promises InputError for bad problem data: the sizes are the caller's data, not an
+// invariant of this file. Each message names the field and both sizes.
+void CheckSize(Eigen::Index actual, Eigen::Index expected, const char* field, const char* what) {
+  if (actual != expected)
+    throw InputError("", field, std::string("expected ") + what + " = " + std::to_string(expected) + ", got " +
+                                    std::to_string(actual));
+}
+
 void CheckProblem(const StaticOptimizationProblem& p) {
   const Eigen::Index nm = p.force_slope.size(), nq = p.qddot_target.size();
-  MSK_DEMAND(nm > 0 && nq > 0, "static optimisation needs muscles and coordinates");
-  MSK_DEMAND(p.qddot_passive.size() == nq && p.qddot_per_force.rows() == nq &&
-                 p.qddot_per_force.cols() == nm && p.qddot_per_reserve.rows() == nq &&
-                 p.qddot_per_reserve.cols() == nq && p.force_offset.size() == nm &&
-                 p.activation.size() == nm &&
-                 static_cast<Eigen::Index>(p.activation_dynamics.size()) == nm &&
-                 p.reserve_optimal_torque.size() == nq,
-             "static optimisation problem has inconsistent sizes");
+  if (nm == 0) throw InputError("", "force_slope", "expected one entry per muscle, got none");
+  if (nq == 0) throw InputError("", "qddot_target", "expected one entry per coordinate, got none");
+  CheckSize(p.qddot_passive.size(), nq, "qddot_passive", "n_q entries");
+  CheckSize(p.qddot_per_force.rows(), nq, "qddot_per_force", "n_q rows");
+  CheckSize(p.qddot_per_force.cols(), nm, "qddot_per_force", "n_m columns");
+  CheckSize(p.qddot_per_reserve.rows(), nq, "qddot_per_reserve", "n_q rows");
+  CheckSize(p.qddot_per_reserve.cols(), nq, "qddot_per_reserve", "n_q columns");
+  CheckSize(p.force_offset.size(), nm, "force_offset", "n_m entries");
+  CheckSize(p.activation.size(), nm, "activation", "n_m entries");
+  CheckSize(static_cast<Eigen::Index>(p.activation_dynamics.size()), nm, "activation_dynamics", "n_m entries");
+  CheckSize(p.reserve_optimal_torque.size(), nq, "reserve_optimal_torque", "n_q entries");
   CheckFinite(p.qddot_target, "qddot_target");
   CheckFinite(p.qddot_passive, "qddot_passive");
   CheckFinite(p.qddot_per_force, "qddot_per_force");
@@ -178,14 +190,14 @@ Eigen::VectorXd ToVariable(const EliminatedProblem& e, const Eigen::VectorXd& u)
 }  // namespace
 
 void StaticOptimizationOptions::validate() const {
-  if (!(excitation_min >= 0 && excitation_min < excitation_max && excitation_max <= 1))
-    throw InputError("", "excitation_min", "expected 0 <= excitation_min < excitation_max <= 1");
-  if (max_iterations < 1) throw InputError("", "max_iterations", "expected an integer >= 1");
-  if (!(activation_change_weight >= 0) || !std::isfinite(activation_change_weight))
-    throw InputError("", "activation_change_weight", "expected a weight >= 0");
-  if (!(function_tolerance > 0)) throw InputError("", "function_tolerance", "expected a number > 0");
-  if (!(gradient_tolerance > 0)) throw InputError("", "gradient_tolerance", "expected a number > 0");
-  if (!(parameter_tolerance > 0)) throw InputError("", "parameter_tolerance", "expected a number > 0");
+  RequireInput(excitation_min >= 0 && excitation_min < excitation_max, "excitation_min",
+               "0 <= excitation_min < excitation_max", excitation_min);
+  RequireInput(excitation_max <= 1, "excitation_max", "excitation_max <= 1", excitation_max);
+  RequireInputCount(max_iterations >= 1, "max_iterations", "an integer >= 1", max_iterations);
+  RequireInput(activation_change_weight >= 0, "activation_change_weight", "a weight >= 0", activation_change_weight);
+  RequireInput(function_tolerance > 0, "function_tolerance", "a number > 0", function_tolerance);
+  RequireInput(gradient_tolerance > 0, "gradient_tolerance", "a number > 0", gradient_tolerance);
+  RequireInput(parameter_tolerance > 0, "parameter_tolerance", "a number > 0", parameter_tolerance);
 }
 
 StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem& problem,
@@ -193,7 +205,7 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
                                                  const StaticOptimizationOptions& options) {
   CheckProblem(problem);
   const int nm = problem.num_muscles();
-  MSK_DEMAND(warm_start.size() == nm, "warm start has the wrong size");
+  CheckSize(warm_start.size(), nm, "warm_start", "n_m entries");
   const EliminatedProblem e = Eliminate(problem, options);
 
   Eigen::VectorXd v = warm_start;
@@ -233,7 +245,8 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   so.max_trust_region_radius = 1e16;
 
   int total_iterations = 0, subproblems = 0;
-  bool kkt = false, inner_converged = true;
+  bool kkt = false;
+  int unconverged_subproblems = 0;  // "every subproblem converged" (header) needs all of them
   const int max_outer = 4 * nm + 10;
   for (int outer = 0; outer < max_outer && !kkt; ++outer) {
     std::vector<int> free;
@@ -255,7 +268,7 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
       if (summary.termination_type == ceres::FAILURE ||
           summary.termination_type == ceres::USER_FAILURE)
         throw NumericalError("static optimisation failed: " + summary.message);
-      inner_converged = summary.termination_type == ceres::CONVERGENCE;
+      if (summary.termination_type != ceres::CONVERGENCE) ++unconverged_subproblems;
       for (size_t k = 0; k < free.size(); ++k) target[free[k]] = z[k];
     }
     // Step from the feasible v towards the subproblem's minimiser, stopping at the first
@@ -320,8 +333,16 @@ StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem
   r.constraint_residual = (qddot - problem.qddot_target).cwiseAbs().maxCoeff();
   r.iterations = total_iterations;
   r.subproblems = subproblems;
-  r.converged = kkt && inner_converged;
-  r.termination = !kkt ? "ACTIVE_SET_LIMIT" : inner_converged ? "CONVERGENCE" : "NO_CONVERGENCE";
+  r.unconverged_subproblems = unconverged_subproblems;
+  if (!kkt)
+    r.outcome = Outcome::NotConverged("active-set limit: no KKT point after " + std::to_string(subproblems) +
+                                      " subproblems (projected gradient " + FormatNumber(r.kkt_residual) + ")");
+  else if (unconverged_subproblems > 0)
+    r.outcome = Outcome::NotConverged(std::to_string(unconverged_subproblems) + " of " + std::to_string(subproblems) +
+                                      " subproblems hit max_iterations " + std::to_string(options.max_iterations));
+  else
+    r.outcome = Outcome::Converged("KKT point: projected gradient " + FormatNumber(r.kkt_residual) + " <= " +
+                                   FormatNumber(gradient_tolerance));
   return r;
 }
 

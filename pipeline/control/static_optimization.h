@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "pipeline/control/activation_window.h"
+#include "pipeline/core/outcome.h"
 
 namespace msk {
 
@@ -104,14 +105,16 @@ struct StaticOptimizationResult {
   double constraint_residual = 0;         // ‖q̈(u, x) − q̈*‖∞ [rad/s²] (round-off)
   int iterations = 0;                     // Ceres LM iterations, summed over subproblems
   int subproblems = 0;                    // active-set subproblems solved
-  std::string termination;                // CONVERGENCE | NO_CONVERGENCE (a subproblem hit
-                                          // max_iterations) | ACTIVE_SET_LIMIT
-  bool converged = false;                 // KKT reached and every subproblem converged
+  int unconverged_subproblems = 0;        // subproblems that hit max_iterations
+  // Converged: a KKT point reached and every subproblem converged. NoConvergence: the
+  // active-set loop ran out (4·n_m + 10 passes) or some subproblem hit max_iterations.
+  Outcome outcome;
 };
 
 // Solves one window. `warm_start` [n_m] is the previous window's solution in the optimised
 // variable (a⁺ for kActivation, u for kExcitation; clamped into the bounds).
-// Bad problem data (sizes, NaN) → InputError; singular B_r → NumericalError.
+// Bad problem data (sizes, NaN, warm start size) → InputError naming the field; singular
+// B_r → NumericalError.
 StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem& problem,
                                                  const Eigen::VectorXd& warm_start,
                                                  const StaticOptimizationOptions& options = {});

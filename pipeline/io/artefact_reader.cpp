@@ -115,9 +115,6 @@ std::vector<std::string> ArtefactReader::Strings(const std::string& path) const 
 nlohmann::json ArtefactReader::JsonAttribute(const std::string& group, const std::string& name) const {
   return GetJsonAttribute(tree_, group, name, path_);
 }
-double ArtefactReader::FloatAttribute(const std::string& group, const std::string& name) const {
-  return GetFloatAttribute(tree_, group, name, path_);
-}
 std::string ArtefactReader::StringAttribute(const std::string& group, const std::string& name) const {
   return GetStringAttribute(tree_, group, name, path_);
 }

@@ -38,7 +38,6 @@ class ArtefactReader {
   std::vector<std::int64_t> Ints(const std::string& path) const;
   std::vector<std::string> Strings(const std::string& path) const;
   nlohmann::json JsonAttribute(const std::string& group, const std::string& name) const;
-  double FloatAttribute(const std::string& group, const std::string& name) const;
   std::string StringAttribute(const std::string& group, const std::string& name) const;
   bool Has(const std::string& dataset_path) const { return tree_.find(dataset_path) != nullptr; }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 #include "pipeline/kinematics/trajectory_derivatives.h"
 
 namespace msk {
@@ -240,22 +241,19 @@ bool MeasureResiduals(const IkTargets& t, const ActiveRows& rows, const PoseTraj
 }  // namespace
 
 void IkOptions::validate() const {
-  auto positive = [](double v, const char* field) {
-    if (!(v > 0) || !std::isfinite(v)) throw InputError("", field, "expected a number > 0, got " + FormatNumber(v));
-  };
+  const auto positive = [](double v, const char* field) { RequireInput(v > 0, field, "a number > 0", v); };
   positive(position_weight, "position_weight");
   positive(orientation_weight, "orientation_weight");
   positive(joint_weight, "joint_weight");
-  if (!(smoothness_weight >= 0) || !std::isfinite(smoothness_weight))
-    throw InputError("", "smoothness_weight", "expected a number >= 0, got " + FormatNumber(smoothness_weight));
+  RequireInput(smoothness_weight >= 0, "smoothness_weight", "a number >= 0", smoothness_weight);
   positive(function_tolerance, "function_tolerance");
   positive(gradient_tolerance, "gradient_tolerance");
   positive(parameter_tolerance, "parameter_tolerance");
   positive(max_position_residual, "max_position_residual");
   positive(max_orientation_residual, "max_orientation_residual");
   positive(max_joint_residual, "max_joint_residual");
-  if (max_iterations < 1) throw InputError("", "max_iterations", "expected an integer >= 1");
-  if (max_sample_iterations < 1) throw InputError("", "max_sample_iterations", "expected an integer >= 1");
+  RequireInputCount(max_iterations >= 1, "max_iterations", "an integer >= 1", max_iterations);
+  RequireInputCount(max_sample_iterations >= 1, "max_sample_iterations", "an integer >= 1", max_sample_iterations);
 }
 
 IkResult SolveTrajectoryIk(const PoseKinematics& kinematics, const IkTargets& targets,
@@ -318,8 +316,9 @@ IkResult SolveTrajectoryIk(const PoseKinematics& kinematics, const IkTargets& ta
   so.max_num_iterations = options.max_iterations;
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
-  summary.termination = ceres::TerminationTypeToString(cs.termination_type);
-  summary.message = cs.message;
+  summary.outcome = cs.termination_type == ceres::CONVERGENCE || cs.termination_type == ceres::USER_SUCCESS
+                        ? Outcome::Converged(cs.message)
+                        : Outcome::NotConverged(cs.message);
   summary.iterations = static_cast<int>(cs.iterations.size()) - 1;
   summary.initial_cost = cs.initial_cost;
   summary.final_cost = cs.final_cost;

@@ -38,6 +38,7 @@
 
 #include <string>
 
+#include "pipeline/core/outcome.h"
 #include "pipeline/kinematics/pose_kinematics.h"
 
 namespace msk {
@@ -75,8 +76,10 @@ struct IkOptions {
 };
 
 struct IkSummary {
-  std::string termination;                 // Ceres termination type of the whole solve
-  std::string message;                     // Ceres message
+  // Of the whole-trajectory solve (Ceres' termination and message): Converged, or
+  // NoConvergence when max_iterations ran out with every residual still within its tolerance
+  // (out of tolerance → NumericalError, below).
+  Outcome outcome;
   int iterations = 0;                      // whole-trajectory LM iterations
   int initialization_iterations = 0;       // sum over per-sample solves
   double initial_cost = 0;                 // ½Σr² at the start of the whole solve

@@ -80,7 +80,7 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
     // u enters only ȧ (realizeAcceleration), not the tendon forces, so an edit
     // of u invalidates only the Acceleration stage: after the controller's
     // edit the forces and the articulated-body solve stay cached (ESDIRK's
-    // restart at every tick, docs/model.md §6.3).
+    // restart at every tick, docs/benchmarks.md §2).
     excitation_ = s.allocateDiscreteVariable(sub, SimTK::Stage::Acceleration,
                                              new SimTK::Value<SimTK::Vector>(SimTK::Vector(n, arm_.spec_.minimum_activation)));
     cache_ = s.allocateCacheEntry(sub, SimTK::Stage::Dynamics,
@@ -238,7 +238,6 @@ class Arm::LimitElement : public SimTK::Force::Custom::Implementation {
 // ============================================================ Arm
 
 Arm::Arm(ModelSpec spec, const ArmOptions& options) : spec_(std::move(spec)), options_(options) {
-  options_.validate();
   for (const auto& m : spec_.muscles) {
     ThelenParameters p;
     p.name = m.name;
@@ -260,8 +259,8 @@ Arm::Arm(ModelSpec spec, const ArmOptions& options) : spec_(std::move(spec)), op
   X_BP_ = ToTransform(spec_.peg.in_hand);
 
   system_ = std::make_unique<SimTK::MultibodySystem>();
-  matter_ = new SimTK::SimbodyMatterSubsystem(*system_);
-  forces_ = new SimTK::GeneralForceSubsystem(*system_);
+  matter_ = std::make_unique<SimTK::SimbodyMatterSubsystem>(*system_);
+  forces_ = std::make_unique<SimTK::GeneralForceSubsystem>(*system_);
   SimTK::SimbodyMatterSubsystem& matter = *matter_;
 
   // Pins: F = joint frame with z along the axis, M likewise in the child, so
@@ -495,23 +494,6 @@ Arm::ProximalRowRates Arm::ProximalRowRatesAt(const SimTK::State& s, const Frame
   return {X[3].R() * k.w_dev, X[3].R() * k.w_flex};
 }
 
-void Arm::ApplyPointForce(const FramePoses& X, const ProximalRowRates& rates, ModelFrame frame, const Vec3& p_G,
-                          const Vec3& f_G, SimTK::Vector_<SpatialVec>& body_forces,
-                          SimTK::Vector& mobility_forces) const {
-  const int f = static_cast<int>(frame);
-  if (f == 0) return;
-  const int body = f == 4 ? 2 : (f == 5 ? 3 : f - 1);
-  const int simbody_frame = f == 4 ? 3 : f;  // proximal_row loads the radius
-  body_forces[mobod_[body]] += SpatialVec((p_G - X[simbody_frame].p()) % f_G, f_G);
-  if (frame == ModelFrame::kProximalRow) {
-    // The proximal row also turns relative to the radius with (ḋ, ḟ):
-    // v_p = v_radius(p) + (w_dev ḋ + w_flex ḟ) × (p − c).
-    const Vec3 r = p_G - X[4].p();
-    mobility_forces[3] += ~(rates.w_dev % r) * f_G;
-    mobility_forces[4] += ~(rates.w_flex % r) * f_G;
-  }
-}
-
 void Arm::ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeometry& g, double T,
                        SimTK::Vector_<SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const {
   ProximalRowRates rates;
@@ -525,9 +507,11 @@ void Arm::ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeo
 
 void Arm::ApplyTension(const FramePoses& X, const ProximalRowRates& rates, const PathGeometry& g, double T,
                        SimTK::Vector_<SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const {
-  // The same loads as ApplyPointForce at both ends of every straight piece,
-  // summed per body here first: Simbody's Vector element access is not
-  // inlined, and a path has up to ~10 pieces (5 % of an evaluation).
+  // Tension T along each straight piece loads both ends: a point force f at a point p fixed
+  // in a frame adds ((p − origin) × f, f) to its body and, for the proximal row, also the
+  // generalised forces of its own turn relative to the radius. Summed per body here first:
+  // Simbody's Vector element access is not inlined, and a path has up to ~10 pieces (5 % of
+  // an evaluation).
   std::array<SpatialVec, 4> load;
   load.fill(SpatialVec(Vec3(0), Vec3(0)));
   std::array<bool, 4> loaded{};

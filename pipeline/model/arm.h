@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/model/arm_options.h"
 #include "pipeline/model/model_spec.h"
 #include "pipeline/model/muscle_path.h"
 #include "pipeline/model/peg_hole_contact.h"
@@ -38,15 +39,6 @@ namespace msk {
 
 using Vector5d = Eigen::Matrix<double, 5, 1>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
-
-struct ArmOptions {
-  bool gravity = true;        // Force::Gravity from the model file
-  bool muscles = true;        // tendon forces applied along the paths
-  bool joint_limits = true;   // CoordinateLimitForce springs
-  bool joint_damping = true;  // CoordinateLimitForce damping (whole range, docs/model.md)
-  bool contact = true;        // peg–hole contact force (PegHoleContact)
-  void validate() const {}
-};
 
 // Peg pose as 6 numbers [x, y, z (m), θx, θy, θz (rad)] in the hole frame
 // (bottom-face centre; body-fixed XYZ angles, peg_hole_geometry.h).
@@ -86,7 +78,6 @@ class Arm {
   PegHoleGeometry geometry() const;          // peg and hole solids from the model file
   ContactParameters contact_parameters() const;
   const SimTK::Transform& X_GH() const { return X_GH_; }  // hole frame in ground
-  const SimTK::Transform& X_hand_peg() const { return X_BP_; }
 
   // ------------------------------------------------------------ Simbody access
   const SimTK::MultibodySystem& system() const { return *system_; }
@@ -148,7 +139,6 @@ class Arm {
   // touching flag, penetration, peg pose (peg_hole_contact.h). Requires
   // has_contact(); state realised to Velocity (done here).
   ContactReport Contact(const SimTK::State& s) const;
-  const PegHoleContact* contact_element() const { return contact_; }
 
   // ------------------------------------------------------------ internals shared with force elements
   FramePoses Poses(const SimTK::State& s) const;  // needs Position stage
@@ -158,10 +148,6 @@ class Arm {
   // ḟ, in ground (needed to load points fixed to the proximal row).
   struct ProximalRowRates { SimTK::Vec3 w_dev, w_flex; };
   ProximalRowRates ProximalRowRatesAt(const SimTK::State& s, const FramePoses& X) const;
-  // Adds a force f_G at point p_G fixed in `frame` to body/mobility forces.
-  void ApplyPointForce(const FramePoses& X, const ProximalRowRates& rates, ModelFrame frame, const SimTK::Vec3& p_G,
-                       const SimTK::Vec3& f_G, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
-                       SimTK::Vector& mobility_forces) const;
   // Applies tension T [N] along a path geometry.
   void ApplyTension(const SimTK::State& s, const FramePoses& X, const PathGeometry& g, double T,
                     SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const;
@@ -172,8 +158,6 @@ class Arm {
   double PathSpeed(const FramePoses& X, const std::array<FrameVelocity, kNumModelFrames>& V,
                    const PathGeometry& g) const;
   const MusclePath& path(int i) const { return paths_[i]; }
-  int z_activation(int i) const { return i; }
-  int z_fiber(int i) const { return num_muscles() + i; }
 
  private:
   class MuscleElement;
@@ -190,8 +174,10 @@ class Arm {
   class CoupledWristMobilizer* wrist_mobilizer_ = nullptr;  // owned by the System
   SimTK::Transform X_GH_, X_BP_;
   std::unique_ptr<SimTK::MultibodySystem> system_;
-  SimTK::SimbodyMatterSubsystem* matter_ = nullptr;
-  SimTK::GeneralForceSubsystem* forces_ = nullptr;
+  // Subsystem handles: the System owns the subsystems' implementation; these are the handles
+  // through which the Arm uses them (held here so they are freed with the Arm).
+  std::unique_ptr<SimTK::SimbodyMatterSubsystem> matter_;
+  std::unique_ptr<SimTK::GeneralForceSubsystem> forces_;
   std::array<SimTK::MobilizedBodyIndex, 4> mobod_{};  // humerus, ulna, radius, hand
   SimTK::ForceIndex gravity_, muscles_, reserves_, limits_, contact_index_;
   const MuscleElement* muscle_element_ = nullptr;

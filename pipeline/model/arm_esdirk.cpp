@@ -6,16 +6,10 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 namespace {
-
-void Require(bool ok, const char* field, const char* what, double value) {
-  if (ok && std::isfinite(value)) return;
-  std::ostringstream s;
-  s << "expected " << what << ", got " << value;
-  throw InputError("", std::string("esdirk/") + field, s.str());
-}
 
 }  // namespace
 
@@ -117,21 +111,21 @@ EsdirkTableau EsdirkTableau::OfOrder(int order) {
 // ------------------------------------------------------------ options
 
 void EsdirkOptions::validate() const {
-  Require(initial_step > 0, "initial_step", "a step > 0 [s]", initial_step);
-  Require(max_step >= 0, "max_step", "a step >= 0 [s] (0 = no limit)", max_step);
-  Require(min_step > 0, "min_step", "a step > 0 [s]", min_step);
-  Require(max_newton_iterations >= 1 && max_newton_iterations <= 50, "max_newton_iterations", "1..50",
+  RequireInput(initial_step > 0, "esdirk/initial_step", "a step > 0 [s]", initial_step);
+  RequireInput(max_step >= 0, "esdirk/max_step", "a step >= 0 [s] (0 = no limit)", max_step);
+  RequireInput(min_step > 0, "esdirk/min_step", "a step > 0 [s]", min_step);
+  RequireInput(max_newton_iterations >= 1 && max_newton_iterations <= 50, "esdirk/max_newton_iterations", "1..50",
           max_newton_iterations);
-  Require(newton_tolerance > 0 && newton_tolerance < 1, "newton_tolerance", "0 < value < 1", newton_tolerance);
-  Require(jacobian_refresh_rate > 0 && jacobian_refresh_rate < 1, "jacobian_refresh_rate", "0 < value < 1",
+  RequireInput(newton_tolerance > 0 && newton_tolerance < 1, "esdirk/newton_tolerance", "0 < value < 1", newton_tolerance);
+  RequireInput(jacobian_refresh_rate > 0 && jacobian_refresh_rate < 1, "esdirk/jacobian_refresh_rate", "0 < value < 1",
           jacobian_refresh_rate);
-  Require(safety > 0 && safety <= 1, "safety", "0 < value <= 1", safety);
-  Require(max_growth > 1, "max_growth", "a ratio > 1", max_growth);
-  Require(max_shrink > 0 && max_shrink < 1, "max_shrink", "0 < ratio < 1", max_shrink);
-  Require(newton_failure_shrink > 0 && newton_failure_shrink < 1, "newton_failure_shrink", "0 < ratio < 1",
+  RequireInput(safety > 0 && safety <= 1, "esdirk/safety", "0 < value <= 1", safety);
+  RequireInput(max_growth > 1, "esdirk/max_growth", "a ratio > 1", max_growth);
+  RequireInput(max_shrink > 0 && max_shrink < 1, "esdirk/max_shrink", "0 < ratio < 1", max_shrink);
+  RequireInput(newton_failure_shrink > 0 && newton_failure_shrink < 1, "esdirk/newton_failure_shrink", "0 < ratio < 1",
           newton_failure_shrink);
-  Require(hold_ratio >= 1, "hold_ratio", "a ratio >= 1", hold_ratio);
-  Require(max_steps_per_call > 0, "max_steps_per_call", "a count > 0", static_cast<double>(max_steps_per_call));
+  RequireInput(hold_ratio >= 1, "esdirk/hold_ratio", "a ratio >= 1", hold_ratio);
+  RequireInput(max_steps_per_call > 0, "esdirk/max_steps_per_call", "a count > 0", static_cast<double>(max_steps_per_call));
 }
 
 // ------------------------------------------------------------ integrator

@@ -135,7 +135,6 @@ class EsdirkIntegrator {
   double t() const { return t_; }
   const Eigen::VectorXd& y() const { return y_; }
   const Eigen::VectorXd& f() const { return f0_; }  // f(t(), y())
-  double next_step() const { return h_; }
   const EsdirkStats& stats() const { return stats_; }
   const EsdirkTableau& tableau() const { return tab_; }
   // ‖e‖ in the integrator's weighted norm (1 = tolerance).

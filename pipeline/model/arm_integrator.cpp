@@ -1,16 +1,15 @@
 #include "pipeline/model/arm_integrator.h"
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 
 void IntegratorOptions::validate() const {
-  if (!(accuracy > 0 && accuracy < 1)) throw InputError("", "integrator/accuracy", "expected 0 < accuracy < 1");
-  if (!(max_step >= 0)) throw InputError("", "integrator/max_step", "expected max_step >= 0 (0 = no limit)");
-  if (bdf_order_limit < 1 || bdf_order_limit > 5)
-    throw InputError("", "integrator/bdf_order_limit", "expected 1..5");
-  if (esdirk_order < 2 || esdirk_order > 4)
-    throw InputError("", "integrator/esdirk_order", "expected 2, 3 or 4");
+  RequireInput(accuracy > 0 && accuracy < 1, "integrator/accuracy", "0 < accuracy < 1", accuracy);
+  RequireInput(max_step >= 0, "integrator/max_step", "max_step >= 0 (0 = no limit)", max_step);
+  RequireInputCount(bdf_order_limit >= 1 && bdf_order_limit <= 5, "integrator/bdf_order_limit", "1..5", bdf_order_limit);
+  RequireInputCount(esdirk_order >= 2 && esdirk_order <= 4, "integrator/esdirk_order", "2, 3 or 4", esdirk_order);
 }
 
 IntegratorOptions::Method ParseIntegratorMethod(const std::string& name) {
@@ -115,9 +114,6 @@ void ArmIntegrator::StepTo(double t) {
 }
 
 long ArmIntegrator::num_steps() const { return esdirk_ ? esdirk_->stats().steps : integ_->getNumStepsTaken(); }
-long ArmIntegrator::num_attempts() const {
-  return esdirk_ ? esdirk_->stats().attempts() : integ_->getNumStepsAttempted();
-}
 long ArmIntegrator::num_realizations() const {
   return esdirk_ ? ode_->realizations() : integ_->getNumRealizations();
 }

@@ -45,7 +45,7 @@ struct IntegratorOptions {
   // (ARK4(3)6L[2]SA, 6 stages). At accuracy 1e-4 all stay within 0.72 µm of
   // the reference in every case measured; order 3 needs 30 % fewer evaluations
   // than 4 in sustained contact, order 2 another 30 % fewer there but up to
-  // 46 % more through a landing on the top face (docs/model.md §6.2).
+  // 46 % more through a landing on the top face (docs/benchmarks.md §1).
   int esdirk_order = 3;
   // ESDIRK only: structured Jacobian (10 realisations + closed-form muscle
   // columns) or finite differences over all states (the test's oracle).
@@ -72,7 +72,6 @@ class ArmIntegrator {
   void StepTo(double t);
 
   long num_steps() const;          // successful steps since construction
-  long num_attempts() const;       // step attempts (incl. rejected)
   long num_realizations() const;   // realisations of the system (derivative evaluations)
   const IntegratorOptions& options() const { return options_; }
   // ESDIRK's counters (nullptr for the Simbody integrators).

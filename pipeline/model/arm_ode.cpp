@@ -42,7 +42,7 @@ Eigen::VectorXd ArmOde::Pack(const SimTK::State& s) const {
 // invalidate Simbody's Position/Velocity/Dynamics stage even when nothing
 // changed, so, e.g., the 5 speed columns of the Jacobian keep the Position
 // stage (kinematics, mass properties) and an input-only edit at an unchanged y
-// keeps everything up to Dynamics (docs/model.md §6.3).
+// keeps everything up to Dynamics (docs/benchmarks.md §2).
 void ArmOde::Unpack(const Eigen::VectorXd& y, SimTK::State* s) const {
   // Bitwise, so that a NaN or a signed zero is written as given.
   const auto differs = [&](const SimTK::Vector& v, int first, int count) {

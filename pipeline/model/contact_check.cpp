@@ -7,17 +7,11 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 #include "pipeline/model/peg_hole_contact.h"
 
 namespace msk {
 namespace {
-
-void Require(bool ok, const char* field, const char* what, double value) {
-  if (ok && std::isfinite(value)) return;
-  std::ostringstream s;
-  s << "expected " << what << ", got " << value;
-  throw InputError("", std::string("contact_check/") + field, s.str());
-}
 
 // Highest bottom-face-centre height at which the peg, moved straight down at
 // (x, y) with orientation R_HP, first touches the hole; NaN if it never does
@@ -70,37 +64,32 @@ class RampedLateralForce : public SimTK::Force::Custom::Implementation {
 
 void ContactCheckOptions::validate() const {
   const double kHalfPi = 1.5707963267948966;
-  Require(std::abs(theta_x) < kHalfPi, "theta_x", "|angle| < pi/2 [rad]", theta_x);
-  Require(std::abs(theta_y) < kHalfPi, "theta_y", "|angle| < pi/2 [rad]", theta_y);
-  Require(true, "x", "a finite position [m]", x);
-  Require(true, "y", "a finite position [m]", y);
-  Require(start_height >= 0, "start_height", "a height >= 0 [m]", start_height);
-  Require(peg_mass > 0, "peg_mass", "a mass > 0 [kg]", peg_mass);
-  Require(push_force >= 0, "push_force", "a force >= 0 [N]", push_force);
-  Require(true, "lateral_force_x", "a finite force [N]", lateral_force_x);
-  Require(true, "lateral_force_y", "a finite force [N]", lateral_force_y);
-  Require(lateral_ramp_time >= 0, "lateral_ramp_time", "a time >= 0 [s]", lateral_ramp_time);
-  Require(gravity >= 0, "gravity", "an acceleration >= 0 [m/s^2]", gravity);
-  Require(push_force > 0 || gravity > 0, "push_force", "push_force > 0 or gravity > 0",
+  RequireInput(std::abs(theta_x) < kHalfPi, "contact_check/theta_x", "|angle| < pi/2 [rad]", theta_x);
+  RequireInput(std::abs(theta_y) < kHalfPi, "contact_check/theta_y", "|angle| < pi/2 [rad]", theta_y);
+  RequireInput(true, "contact_check/x", "a finite position [m]", x);
+  RequireInput(true, "contact_check/y", "a finite position [m]", y);
+  RequireInput(start_height >= 0, "contact_check/start_height", "a height >= 0 [m]", start_height);
+  RequireInput(peg_mass > 0, "contact_check/peg_mass", "a mass > 0 [kg]", peg_mass);
+  RequireInput(push_force >= 0, "contact_check/push_force", "a force >= 0 [N]", push_force);
+  RequireInput(true, "contact_check/lateral_force_x", "a finite force [N]", lateral_force_x);
+  RequireInput(true, "contact_check/lateral_force_y", "a finite force [N]", lateral_force_y);
+  RequireInput(lateral_ramp_time >= 0, "contact_check/lateral_ramp_time", "a time >= 0 [s]", lateral_ramp_time);
+  RequireInput(gravity >= 0, "contact_check/gravity", "an acceleration >= 0 [m/s^2]", gravity);
+  RequireInput(push_force > 0 || gravity > 0, "contact_check/push_force", "push_force > 0 or gravity > 0",
           push_force);
-  Require(accuracy > 0 && accuracy < 1, "accuracy", "0 < accuracy < 1", accuracy);
-  Require(bdf_order_limit >= 1 && bdf_order_limit <= 5, "bdf_order_limit", "an order 1..5",
+  RequireInput(accuracy > 0 && accuracy < 1, "contact_check/accuracy", "0 < accuracy < 1", accuracy);
+  RequireInput(bdf_order_limit >= 1 && bdf_order_limit <= 5, "contact_check/bdf_order_limit", "an order 1..5",
           bdf_order_limit);
-  Require(max_time > 0, "max_time", "a time > 0 [s]", max_time);
-  Require(rest_velocity > 0, "rest_velocity", "a speed > 0 [m/s]", rest_velocity);
-  Require(rest_duration >= 0, "rest_duration", "a duration >= 0 [s]", rest_duration);
-  Require(check_interval > 0 && check_interval <= max_time, "check_interval",
+  RequireInput(max_time > 0, "contact_check/max_time", "a time > 0 [s]", max_time);
+  RequireInput(rest_velocity > 0, "contact_check/rest_velocity", "a speed > 0 [m/s]", rest_velocity);
+  RequireInput(rest_duration >= 0, "contact_check/rest_duration", "a duration >= 0 [s]", rest_duration);
+  RequireInput(check_interval > 0 && check_interval <= max_time, "contact_check/check_interval",
           "0 < interval <= max_time [s]", check_interval);
-  Require(drop_in_depth > 0, "drop_in_depth", "a depth > 0 [m]", drop_in_depth);
+  RequireInput(drop_in_depth > 0, "contact_check/drop_in_depth", "a depth > 0 [m]", drop_in_depth);
 }
 
-const char* ToString(ContactCheckResult::Status s) {
-  switch (s) {
-    case ContactCheckResult::Status::kAtRest: return "at-rest";
-    case ContactCheckResult::Status::kDroppedIn: return "dropped-in";
-    case ContactCheckResult::Status::kTimeout: return "timeout";
-  }
-  return "?";
+const char* EndState(const ContactCheckResult& r) {
+  return r.dropped_in ? "dropped-in" : r.at_rest ? "at-rest" : "timeout";
 }
 
 ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
@@ -217,14 +206,12 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
                                                   integ.getNumStepsTaken()});
     }
     if (p[2] + r * std::hypot(a.x(), a.y()) < -opt.drop_in_depth) {
-      res.status = ContactCheckResult::Status::kDroppedIn;
       res.dropped_in = true;
       break;
     }
     if (rep.touching && speed < opt.rest_velocity) {
       if (rest_since < 0) rest_since = s.getTime();
       if (s.getTime() - rest_since >= opt.rest_duration - 1e-12) {
-        res.status = ContactCheckResult::Status::kAtRest;
         res.at_rest = true;
         break;
       }
@@ -239,10 +226,10 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
     res.error = (Eigen::Vector3d(res.x, res.y, res.z) - res.analytic.position).norm();
   }
   std::ostringstream msg;
-  msg << ToString(res.status) << " after " << res.sim_time << " s simulated, " << res.steps
+  msg << EndState(res) << " after " << res.sim_time << " s simulated, " << res.steps
       << " steps; final |v| = " << res.final_speed << " m/s, " << res.num_contacts
       << " contacts";
-  res.message = msg.str();
+  res.outcome = res.dropped_in || res.at_rest ? Outcome::Converged(msg.str()) : Outcome::NotConverged(msg.str());
   return res;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/outcome.h"
 #include "pipeline/model/peg_hole_contact_points.h"
 #include "pipeline/model/peg_hole_geometry.h"
 
@@ -53,9 +54,9 @@ struct ContactCheckSample {
 };
 
 struct ContactCheckResult {
-  enum class Status { kAtRest, kDroppedIn, kTimeout };
-  Status status = Status::kTimeout;
-  std::string message;
+  // Converged: the peg came to rest or dropped in (which one: at_rest, dropped_in);
+  // NoConvergence: max_time ran out first. The message says which, when and at what speed.
+  Outcome outcome;
   double x = 0, y = 0, z = 0;        // final bottom-face centre in H [m]
   double max_penetration = 0;        // largest contact depth over the run (impact peak) [m]
   double settled_penetration = 0;    // largest contact depth at the end [m]
@@ -78,6 +79,7 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
                                    const ContactParameters& params,
                                    const ContactCheckOptions& options);
 
-const char* ToString(ContactCheckResult::Status s);
+// "at-rest" | "dropped-in" | "timeout".
+const char* EndState(const ContactCheckResult& r);
 
 }  // namespace msk

@@ -66,18 +66,6 @@ Vec3d ReadUnit(const json& j, const std::string& file, const std::string& field)
 
 }  // namespace
 
-const char* ModelFrameName(ModelFrame frame) {
-  switch (frame) {
-    case ModelFrame::kGround: return "ground";
-    case ModelFrame::kHumerus: return "humerus";
-    case ModelFrame::kUlna: return "ulna";
-    case ModelFrame::kRadius: return "radius";
-    case ModelFrame::kProximalRow: return "proximal_row";
-    case ModelFrame::kHand: return "hand";
-  }
-  return "?";
-}
-
 std::string DefaultModelPath() { return std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json"; }
 
 ModelSpec LoadModelSpec(const std::string& path) {

@@ -18,7 +18,6 @@ namespace msk {
 
 enum class ModelFrame : int { kGround = 0, kHumerus, kUlna, kRadius, kProximalRow, kHand };
 inline constexpr int kNumModelFrames = 6;
-const char* ModelFrameName(ModelFrame frame);
 
 inline constexpr int kNumArmDofs = 5;
 // Coordinate order of every q, q̇, q̈, moment-arm column and reserve torque.

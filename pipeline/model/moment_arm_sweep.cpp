@@ -3,15 +3,16 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 
 void MomentArmSweepOptions::validate() const {
-  if (coordinate < 0 || coordinate >= 5) throw InputError("", "sweep/coordinate", "expected a coordinate index 0..4");
-  if (!(std::isfinite(from) && std::isfinite(to) && from <= to))
-    throw InputError("", "sweep/from,to", "expected finite FROM <= TO");
-  if (!(step > 0)) throw InputError("", "sweep/step", "expected STEP > 0");
-  if ((to - from) / step > 1e6) throw InputError("", "sweep/step", "more than a million samples");
+  RequireInputCount(coordinate >= 0 && coordinate < 5, "sweep/coordinate", "a coordinate index 0..4", coordinate);
+  RequireInput(true, "sweep/from", "a finite angle", from);
+  RequireInput(from <= to, "sweep/to", "a finite angle >= FROM", to);
+  RequireInput(step > 0, "sweep/step", "STEP > 0", step);
+  RequireInput((to - from) / step <= 1e6, "sweep/step", "at most a million samples", step);
   if (!base.allFinite()) throw InputError("", "sweep/base", "expected finite angles");
 }
 

@@ -73,7 +73,6 @@ class MusclePath {
   // The same into *g, reusing its buffers (no allocation once they have grown:
   // the muscle force element evaluates 16 paths per realisation).
   void Evaluate(const FramePoses& poses, PathGeometry* g) const;
-  int num_points() const { return static_cast<int>(points_.size()); }
 
  private:
   struct Point { ModelFrame frame; SimTK::Vec3 location; };

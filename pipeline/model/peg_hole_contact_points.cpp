@@ -223,19 +223,6 @@ void AddDeepPenetrationFallback(const Frame& f, const PegHoleGeometry& g, double
 
 }  // namespace
 
-const char* ContactFeatureName(ContactFeature f) {
-  switch (f) {
-    case ContactFeature::kRimTopFace: return "rim-top-face";
-    case ContactFeature::kRimWall: return "rim-wall";
-    case ContactFeature::kRimBottom: return "rim-bottom";
-    case ContactFeature::kEdgeSide: return "edge-side";
-    case ContactFeature::kEdgeBottomFace: return "edge-bottom-face";
-    case ContactFeature::kEdgeEdge: return "edge-edge";
-    case ContactFeature::kDeepPenetration: return "deep-penetration";
-  }
-  return "?";
-}
-
 std::vector<ContactPoint> FindPegHoleContacts(const PegHoleGeometry& g,
                                               const ContactParameters& prm,
                                               const Eigen::Matrix3d& R_HP,

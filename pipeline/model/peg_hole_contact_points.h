@@ -57,7 +57,6 @@ enum class ContactFeature {
   kEdgeEdge,
   kDeepPenetration,
 };
-const char* ContactFeatureName(ContactFeature f);
 
 struct ContactPoint {
   ContactFeature feature = ContactFeature::kRimTopFace;

@@ -4,26 +4,17 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
-namespace {
-
-void Require(bool ok, const char* field, const std::string& what, double value) {
-  if (ok && std::isfinite(value)) return;
-  std::ostringstream s;
-  s << "expected " << what << ", got " << value;
-  throw InputError("", field, s.str());
-}
-
-}  // namespace
 
 void PegHoleGeometry::validate() const {
-  Require(peg_radius > 0, "peg_hole/peg_radius", "a radius > 0 [m]", peg_radius);
-  Require(peg_length > 0, "peg_hole/peg_length", "a length > 0 [m]", peg_length);
-  Require(hole_radius > peg_radius, "peg_hole/hole_radius",
+  RequireInput(peg_radius > 0, "peg_hole/peg_radius", "a radius > 0 [m]", peg_radius);
+  RequireInput(peg_length > 0, "peg_hole/peg_length", "a length > 0 [m]", peg_length);
+  RequireInput(hole_radius > peg_radius, "peg_hole/hole_radius",
           "a radius > peg_radius (positive clearance) [m]", hole_radius);
-  Require(hole_depth > 0, "peg_hole/hole_depth", "a depth > 0 [m]", hole_depth);
-  Require(top_face_radius > hole_radius, "peg_hole/top_face_radius",
+  RequireInput(hole_depth > 0, "peg_hole/hole_depth", "a depth > 0 [m]", hole_depth);
+  RequireInput(top_face_radius > hole_radius, "peg_hole/top_face_radius",
           "a radius > hole_radius [m]", top_face_radius);
 }
 
@@ -32,15 +23,15 @@ double PegHoleGeometry::critical_tilt() const {
 }
 
 void ContactParameters::validate() const {
-  Require(stiffness > 0, "contact/stiffness", "a stiffness > 0 [N/m^1.5]", stiffness);
-  Require(dissipation >= 0, "contact/dissipation", "a dissipation >= 0 [s/m]", dissipation);
-  Require(mu_dynamic >= 0, "contact/mu_dynamic", "a friction coefficient >= 0", mu_dynamic);
-  Require(mu_static >= mu_dynamic, "contact/mu_static",
+  RequireInput(stiffness > 0, "contact/stiffness", "a stiffness > 0 [N/m^1.5]", stiffness);
+  RequireInput(dissipation >= 0, "contact/dissipation", "a dissipation >= 0 [s/m]", dissipation);
+  RequireInput(mu_dynamic >= 0, "contact/mu_dynamic", "a friction coefficient >= 0", mu_dynamic);
+  RequireInput(mu_static >= mu_dynamic, "contact/mu_static",
           "a friction coefficient >= mu_dynamic", mu_static);
-  Require(mu_viscous >= 0, "contact/mu_viscous", "a coefficient >= 0 [s/m]", mu_viscous);
-  Require(transition_velocity > 0, "contact/transition_velocity",
+  RequireInput(mu_viscous >= 0, "contact/mu_viscous", "a coefficient >= 0 [s/m]", mu_viscous);
+  RequireInput(transition_velocity > 0, "contact/transition_velocity",
           "a velocity > 0 [m/s]", transition_velocity);
-  Require(capture_depth > 0, "contact/capture_depth", "a depth > 0 [m]", capture_depth);
+  RequireInput(capture_depth > 0, "contact/capture_depth", "a depth > 0 [m]", capture_depth);
 }
 
 Eigen::Matrix3d RotationFromPose(const PegPose& pose) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 namespace {
@@ -18,14 +19,6 @@ std::string Describe(double x) {
   s.precision(17);
   s << x;
   return s.str();
-}
-
-void RequirePositive(double x, const char* field, const std::string& file,
-                     const std::string& prefix) {
-  if (!(std::isfinite(x) && x > 0)) {
-    throw InputError(file, prefix + "/" + field,
-                     "expected a finite number > 0, got " + Describe(x));
-  }
 }
 
 std::string MuscleLabel(const ThelenParameters& p) {
@@ -234,41 +227,32 @@ EquilibriumPoint EvaluateEquilibrium(double a, double l, double mt_length, doubl
 
 // ------------------------------------------------------------ parameters
 void ThelenParameters::validate(const std::string& file, const std::string& prefix) const {
-  RequirePositive(max_isometric_force, "max_isometric_force", file, prefix);
-  RequirePositive(optimal_fiber_length, "optimal_fiber_length", file, prefix);
-  RequirePositive(tendon_slack_length, "tendon_slack_length", file, prefix);
-  RequirePositive(max_contraction_velocity, "max_contraction_velocity", file, prefix);
-  RequirePositive(activation_time_constant, "activation_time_constant", file, prefix);
-  RequirePositive(deactivation_time_constant, "deactivation_time_constant", file, prefix);
-  RequirePositive(fmax_tendon_strain, "fmax_tendon_strain", file, prefix);
-  RequirePositive(fmax_muscle_strain, "fmax_muscle_strain", file, prefix);
-  RequirePositive(kshape_active, "kshape_active", file, prefix);
-  RequirePositive(kshape_passive, "kshape_passive", file, prefix);
-  RequirePositive(af, "af", file, prefix);
-  if (!(std::isfinite(minimum_activation) && minimum_activation >= 0.01 &&
-        minimum_activation < 1.0)) {
-    throw InputError(file, prefix + "/minimum_activation",
-                     "expected a number in [0.01, 1) (OpenSim's Thelen2003Muscle bound), got " +
-                         Describe(minimum_activation));
-  }
-  if (!(std::isfinite(flen) && flen > 1.0)) {
-    throw InputError(file, prefix + "/flen", "expected a finite number > 1, got " + Describe(flen));
-  }
-  if (!(fv_linear_extrap_threshold > 1.0 / flen && fv_linear_extrap_threshold < 1.0)) {
-    throw InputError(file, prefix + "/fv_linear_extrap_threshold",
-                     "expected a number in (1/flen, 1) = (" + Describe(1.0 / flen) +
-                         ", 1), got " + Describe(fv_linear_extrap_threshold));
-  }
-  if (!(maximum_pennation_angle > 0.0 && maximum_pennation_angle <= kPi / 2)) {
-    throw InputError(file, prefix + "/maximum_pennation_angle",
-                     "expected an angle in (0, pi/2] rad, got " + Describe(maximum_pennation_angle));
-  }
-  if (!(pennation_angle_at_optimal >= 0.0 && pennation_angle_at_optimal < maximum_pennation_angle)) {
-    throw InputError(file, prefix + "/pennation_angle_at_optimal",
-                     "expected an angle in [0, maximum_pennation_angle = " +
-                         Describe(maximum_pennation_angle) + ") rad, got " +
-                         Describe(pennation_angle_at_optimal));
-  }
+  const auto positive = [&](double x, const char* field) {
+    RequireInput(x > 0, prefix + "/" + field, "a finite number > 0", x, file);
+  };
+  positive(max_isometric_force, "max_isometric_force");
+  positive(optimal_fiber_length, "optimal_fiber_length");
+  positive(tendon_slack_length, "tendon_slack_length");
+  positive(max_contraction_velocity, "max_contraction_velocity");
+  positive(activation_time_constant, "activation_time_constant");
+  positive(deactivation_time_constant, "deactivation_time_constant");
+  positive(fmax_tendon_strain, "fmax_tendon_strain");
+  positive(fmax_muscle_strain, "fmax_muscle_strain");
+  positive(kshape_active, "kshape_active");
+  positive(kshape_passive, "kshape_passive");
+  positive(af, "af");
+  RequireInput(minimum_activation >= 0.01 && minimum_activation < 1.0, prefix + "/minimum_activation",
+               "a number in [0.01, 1) (OpenSim's Thelen2003Muscle bound)", minimum_activation, file);
+  RequireInput(flen > 1.0, prefix + "/flen", "a finite number > 1", flen, file);
+  RequireInput(fv_linear_extrap_threshold > 1.0 / flen && fv_linear_extrap_threshold < 1.0,
+               prefix + "/fv_linear_extrap_threshold",
+               "a number in (1/flen, 1) = (" + FormatNumber(1.0 / flen) + ", 1)", fv_linear_extrap_threshold, file);
+  RequireInput(maximum_pennation_angle > 0.0 && maximum_pennation_angle <= kPi / 2,
+               prefix + "/maximum_pennation_angle", "an angle in (0, pi/2] rad", maximum_pennation_angle, file);
+  RequireInput(pennation_angle_at_optimal >= 0.0 && pennation_angle_at_optimal < maximum_pennation_angle,
+               prefix + "/pennation_angle_at_optimal",
+               "an angle in [0, maximum_pennation_angle = " + FormatNumber(maximum_pennation_angle) + ") rad",
+               pennation_angle_at_optimal, file);
 }
 
 double ThelenParameters::parallelogram_height() const {

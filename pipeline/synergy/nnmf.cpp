@@ -1,6 +1,8 @@
 #include "pipeline/synergy/nnmf.h"
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
+#include "pipeline/core/thread_arena.h"
 #include "pipeline/synergy/matrix_checks.h"
 #include "pipeline/synergy/nnmf_solver.h"
 #include "pipeline/synergy/random.h"
@@ -9,7 +11,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <limits>
@@ -18,41 +19,16 @@
 
 namespace msk {
 
-std::string ToString(NnmfTermination t) {
-  switch (t) {
-    case NnmfTermination::kConvergence: return "convergence";
-    case NnmfTermination::kStepUnderflow: return "step_underflow";
-    case NnmfTermination::kNoConvergence: return "no_convergence";
-  }
-  return "unknown";
-}
-
 void NnmfOptions::validate() const {
-  auto bad = [](const std::string& field, const std::string& what) {
-    throw InputError("", field, what);
-  };
-  if (rank < 1) bad("rank", "expected an integer >= 1, got " + std::to_string(rank));
-  if (sparseness_w) {
-    const double s = *sparseness_w;
-    if (!(s >= 0.0 && s < 1.0)) {
-      bad("sparseness_w", "expected a value in [0, 1), got " + std::to_string(s));
-    }
-  }
-  if (max_iterations < 1) {
-    bad("max_iterations", "expected an integer >= 1, got " + std::to_string(max_iterations));
-  }
-  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) {
-    bad("tolerance", "expected a finite value >= 0, got " + std::to_string(tolerance));
-  }
-  if (window < 1) bad("window", "expected an integer >= 1, got " + std::to_string(window));
-  if (restarts < 1) bad("restarts", "expected an integer >= 1, got " + std::to_string(restarts));
-  if (threads < 1) bad("threads", "expected an integer >= 1, got " + std::to_string(threads));
-  if (hals_h_sweeps < 1) {
-    bad("hals_h_sweeps", "expected an integer >= 1, got " + std::to_string(hals_h_sweeps));
-  }
-  if (hals_w_sweeps < 1) {
-    bad("hals_w_sweeps", "expected an integer >= 1, got " + std::to_string(hals_w_sweeps));
-  }
+  RequireInputCount(rank >= 1, "rank", "an integer >= 1", rank);
+  if (sparseness_w) RequireInput(*sparseness_w >= 0.0 && *sparseness_w < 1.0, "sparseness_w", "a value in [0, 1)", *sparseness_w);
+  RequireInputCount(max_iterations >= 1, "max_iterations", "an integer >= 1", max_iterations);
+  RequireInput(tolerance >= 0.0, "tolerance", "a finite value >= 0", tolerance);
+  RequireInputCount(window >= 1, "window", "an integer >= 1", window);
+  RequireInputCount(restarts >= 1, "restarts", "an integer >= 1", restarts);
+  RequireInputCount(threads >= 1, "threads", "an integer >= 1", threads);
+  RequireInputCount(hals_h_sweeps >= 1, "hals_h_sweeps", "an integer >= 1", hals_h_sweeps);
+  RequireInputCount(hals_w_sweeps >= 1, "hals_w_sweeps", "an integer >= 1", hals_w_sweeps);
 }
 
 NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options) {
@@ -88,7 +64,7 @@ NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options) {
     line.seed = seed;
     line.objective = out.objective;
     line.iterations = out.iterations;
-    line.status = out.status;
+    line.outcome = out.outcome;
     std::lock_guard<std::mutex> lock(best_mutex);
     const bool better = best_index < 0 || out.objective < best.objective ||
                         (out.objective == best.objective && r < best_index);
@@ -100,7 +76,7 @@ NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options) {
   if (options.threads == 1 || options.restarts == 1) {
     for (int r = 0; r < options.restarts; ++r) run(r);
   } else {
-    tbb::task_arena arena(options.threads);
+    ThreadArena arena(options.threads);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<int>(0, options.restarts, 1),
                         [&](const tbb::blocked_range<int>& range) {
@@ -125,8 +101,7 @@ NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options) {
   result.best_restart = best_index;
   result.rejected_updates = best.rejected_updates;
   result.rejected_extrapolations = best.rejected_extrapolations;
-  result.status = best.status;
-  result.message = std::move(best.message);
+  result.outcome = std::move(best.outcome);
   result.algorithm = nnmf_detail::AlgorithmName(options);
   result.vaf = 1.0 - result.objective / a2;
   result.vaf_per_row = VafPerRowFromResiduals(A, best.row_residuals);

@@ -60,14 +60,14 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/outcome.h"
+
 namespace msk {
 
-enum class NnmfTermination {
-  kConvergence,     // relative objective decrease over the window ≤ tolerance, or exact fit
-  kStepUnderflow,   // sparse W step: no descent step down to η = 1e-14·η₀ (stationary point)
-  kNoConvergence,   // max_iterations reached
-};
-std::string ToString(NnmfTermination t);
+// How a factorisation ends (outcome.h): Converged when the relative objective decrease over
+// the window ≤ tolerance, on an exact fit, or (sparse W step) when no descent step exists
+// down to η = 1e-14·η₀ (a stationary point; the message says which); NoConvergence when
+// max_iterations is reached.
 
 // Update of H in the sparse algorithm (its W update is always the projected gradient step).
 enum class NnmfHUpdate {
@@ -122,7 +122,7 @@ struct NnmfRestart {          // one line per restart, in restart order
   uint64_t seed = 0;
   double objective = 0.0;     // final ‖A − WH‖²_F
   int iterations = 0;
-  NnmfTermination status = NnmfTermination::kNoConvergence;
+  Outcome outcome;
 };
 
 struct NnmfResult {
@@ -141,9 +141,7 @@ struct NnmfResult {
   Eigen::VectorXd vaf_per_row;            // m, NaN for an all-zero row of A
   Eigen::VectorXd sparseness;             // l, Sparseness(W_j) (Eq. 21)
   std::string algorithm;                  // e.g. "hoyer-pg+mu", "hals"
-  NnmfTermination status = NnmfTermination::kNoConvergence;
-  std::string message;                    // human-readable reason for termination
-  bool converged() const { return status != NnmfTermination::kNoConvergence; }
+  Outcome outcome;                        // of the best restart
 };
 
 // Factorises A. InputError for a bad A (empty, negative entry or NaN, named

@@ -357,18 +357,16 @@ class Run {
   bool Converged() {
     const int k = it_;
     if (f_ <= kExactFit * a2_) {
-      out_.status = NnmfTermination::kConvergence;
-      out_.message = Format("exact fit: f = %.3g <= 1e-13 ||A||^2 after %.0f iterations", f_, k);
+      out_.outcome = Outcome::Converged(Format("exact fit: f = %.3g <= 1e-13 ||A||^2 after %.0f iterations", f_, k));
       return true;
     }
     if (k >= o_.window) {
       const double f_old = f_all_[k - o_.window];
       const double decrease = f_old - f_;
       if (decrease <= o_.tolerance * f_old) {
-        out_.status = NnmfTermination::kConvergence;
-        out_.message = Format("relative decrease of f over the window %.3g <= tolerance %.3g "
+        out_.outcome = Outcome::Converged(Format("relative decrease of f over the window %.3g <= tolerance %.3g "
                               "after %.0f iterations",
-                              decrease / f_old, o_.tolerance, k);
+                              decrease / f_old, o_.tolerance, k));
         return true;
       }
     }
@@ -421,10 +419,9 @@ class Run {
         f_ = fw;
         eta *= 1.2;
       } else {
-        out_.status = NnmfTermination::kStepUnderflow;
-        out_.message = Format("no descent step for W down to step %.3g (%.0e of the initial "
+        out_.outcome = Outcome::Converged(Format("no descent step for W down to step %.3g (%.0e of the initial "
                               "step) after %.0f iterations: stationary point",
-                              eta, kMinStepRatio, it_);
+                              eta, kMinStepRatio, it_));
         done = true;
       }
       f_all_.push_back(f_);
@@ -507,12 +504,11 @@ class Run {
   }
 
   void NoConvergence() {
-    out_.status = NnmfTermination::kNoConvergence;
     const int k = it_;
     const double rel = k >= o_.window ? (f_all_[k - o_.window] - f_) / f_all_[k - o_.window] : 1.0;
-    out_.message = Format("max_iterations = %.0f reached; last relative decrease over the window "
+    out_.outcome = Outcome::NotConverged(Format("max_iterations = %.0f reached; last relative decrease over the window "
                           "%.3g (tolerance %.3g)",
-                          o_.max_iterations, rel, o_.tolerance);
+                          o_.max_iterations, rel, o_.tolerance));
   }
 
   // H_true, W with unit-norm columns (a zero column stays zero), and the

@@ -25,8 +25,7 @@ struct RunOutput {
   Eigen::Index coarse_columns = 0; // columns of the first coarse level (0: none)
   int rejected_updates = 0;
   int rejected_extrapolations = 0;
-  NnmfTermination status = NnmfTermination::kNoConvergence;
-  std::string message;
+  Outcome outcome;
 };
 
 // Runs one restart: from the random start drawn from `seed`, or from the

@@ -36,8 +36,7 @@ RankSweepResult RankSweep(const Eigen::MatrixXd& A, int first_rank, int last_ran
     p.vaf = r.vaf;
     p.objective = r.objective;
     p.iterations = r.iterations;
-    p.status = r.status;
-    p.message = std::move(r.message);
+    p.outcome = std::move(r.outcome);
     p.W = std::move(r.W);
     p.sparseness = std::move(r.sparseness);
     sweep.points.push_back(std::move(p));

@@ -18,8 +18,7 @@ struct RankSweepPoint {
   double vaf = 0.0;
   double objective = 0.0;     // ‖A − WH‖²_F
   int iterations = 0;
-  NnmfTermination status = NnmfTermination::kNoConvergence;
-  std::string message;
+  Outcome outcome;
   Eigen::MatrixXd W;          // m×rank (H is not kept: it is as large as A)
   Eigen::VectorXd sparseness; // rank
 };

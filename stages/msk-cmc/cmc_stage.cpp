@@ -25,7 +25,7 @@ const std::vector<std::string> kMovements = {"approach", "theta_x", "theta_y"};
 constexpr double kDeg = 57.29577951308232;
 
 
-nlohmann::json OptionsJson(const CmcOptions& o, const ArmPlantOptions& p) {
+nlohmann::json OptionsJson(const CmcOptions& o, const ArmPlantOptions& p, const ArmOptions& arm) {
   const StaticOptimizationOptions& so = o.optimizer;
   return {{"window_s", o.window},
           {"kp", o.kp},
@@ -45,21 +45,22 @@ nlohmann::json OptionsJson(const CmcOptions& o, const ArmPlantOptions& p) {
             {"function_tolerance", so.function_tolerance},
             {"gradient_tolerance", so.gradient_tolerance},
             {"parameter_tolerance", so.parameter_tolerance}}},
-          {"plant", {{"integrator", p.integrator}, {"accuracy", p.accuracy}, {"max_step_s", p.max_step},
-                     {"contact", true}}}};
+          {"plant", {{"integrator", p.integrator}, {"accuracy", p.accuracy}, {"max_step_s", p.max_step}}},
+          {"arm", ArmOptionsJson(arm)}};
 }
 
 struct Setup {
   Experiment experiment;
   CmcOptions cmc;
   ArmPlantOptions plant;
+  ArmOptions arm;  // the force elements of every Arm this stage builds (and records)
   nlohmann::json config;
 };
 
 Setup MakeSetup(const CmcRequest& r) {
-  Setup s{LoadExperiment(r.experiment), {}, {}, {}};
+  Setup s{LoadExperiment(r.experiment), {}, {}, {}, {}};
   s.cmc = CmcOptionsFrom(s.experiment);
-  s.config = {{"experiment", StageConfig(s.experiment, "msk-cmc")}, {"cmc", OptionsJson(s.cmc, s.plant)}};
+  s.config = {{"experiment", StageConfig(s.experiment, "msk-cmc")}, {"cmc", OptionsJson(s.cmc, s.plant, s.arm)}};
   return s;
 }
 
@@ -90,7 +91,8 @@ nlohmann::json SummaryJson(const CmcResult& r, const Unit& u, const std::vector<
                                      {"activation_max", r.activation.row(k).maxCoeff()},
                                      {"activation_mean", r.activation.row(k).mean()}};
   }
-  return {{"status", s.status},
+  return {{"termination", ToString(s.outcome.termination)},
+          {"message", s.outcome.message},
           {"duration_s", s.duration_s},
           {"wall_time_s", u.wall_time_s},
           {"real_time_factor", u.wall_time_s > 0 ? s.duration_s / u.wall_time_s : 0.0},
@@ -124,7 +126,7 @@ std::string RunCmcStage(const CmcRequest& r, Progress& progress) {
   const Setup s = MakeSetup(r);
   const io::ArtefactReader movements(r.movements, "movements");
   movements.RequireInput("model", r.model);  // refuses a movement file made from another model
-  const std::unique_ptr<Arm> arm = Arm::Load(r.model);
+  const std::unique_ptr<Arm> arm = Arm::Load(r.model, s.arm);
   if (movements.Strings("/coordinate_names") != arm->coordinate_names())
     throw InputError(r.movements, "/coordinate_names", "the movements' coordinates differ from the model's");
 
@@ -168,14 +170,13 @@ std::string RunCmcStage(const CmcRequest& r, Progress& progress) {
   const std::vector<std::string> coords = arm->coordinate_names();
   for (const std::string& c : s.experiment.cmc.basic_movements_locked)
     locked.push_back(static_cast<int>(std::find(coords.begin(), coords.end(), c) - coords.begin()));
-  std::string account;
   runners::RunUnits<Unit>(
       kMovements, done, r.threads,
       [&](const std::string& name) {
         // One Arm per task: sharing one Arm between threads (one State each) fails inside
         // Simbody ("State Cache entry was out of date with respect to one of its explicit
         // prerequisites", measured with --threads 2), so each movement builds its own.
-        const Arm task_arm(arm->spec());
+        const Arm task_arm(arm->spec(), s.arm);
         ArmPlant plant(task_arm, s.plant);
         Unit u;
         CmcOptions options = s.cmc;

@@ -182,8 +182,9 @@ nlohmann::json ContactCheck(const std::string& model, double tx_deg, double ty_d
                         {"theta_y_deg", ty_deg},
                         {"start_x_mm", x_mm},
                         {"start_y_mm", y_mm},
-                        {"status", msk::ToString(r.status)},
-                        {"message", r.message},
+                        {"termination", msk::ToString(r.outcome.termination)},
+                        {"end_state", msk::EndState(r)},
+                        {"message", r.outcome.message},
                         {"x_mm", r.x * 1000},
                         {"y_mm", r.y * 1000},
                         {"z_mm", r.z * 1000},
@@ -217,7 +218,7 @@ struct SimulateArgs {
 // From the insertion posture (peg 30 mm deep, u = a = excitation): `settle` seconds
 // untimed, in which the arm sags and the peg hits the bore wall and rattles in the
 // 0.15 mm clearance for ~30 ms, then `duration` timed seconds of sustained contact —
-// the issue-3 speed figure (docs/model.md §6.2). settle = 0 times the impact too.
+// the issue-3 speed figure (docs/benchmarks.md §1). settle = 0 times the impact too.
 nlohmann::json Simulate(const std::string& model, const SimulateArgs& a) {
   if (!(a.excitation >= 0 && a.excitation <= 1)) throw msk::InputError("", "--excitation", "expected 0 <= U <= 1");
   if (!(a.control_rate > 0)) throw msk::InputError("", "--control-rate", "expected a rate > 0 Hz");

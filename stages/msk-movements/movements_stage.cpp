@@ -137,7 +137,7 @@ std::string RunMovements(const MovementsRequest& r, Progress& progress) {
     for (Eigen::Index j = 0; j < m.targets.joint_weight.size(); ++j)
       if (m.targets.joint_weight[j] > 0) held.push_back(arm->coordinate_names()[j]);
     w.PutJsonAttribute(g, "ik_summary",
-                       {{"termination", ik.termination}, {"message", ik.message},
+                       {{"termination", ToString(ik.outcome.termination)}, {"message", ik.outcome.message},
                         {"iterations", ik.iterations}, {"initialization_iterations", ik.initialization_iterations},
                         {"initial_cost", ik.initial_cost}, {"final_cost", ik.final_cost},
                         {"worst_position_residual_m", ik.worst_position_residual},

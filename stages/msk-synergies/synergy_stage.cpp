@@ -182,8 +182,8 @@ std::string RunPipelineSynergies(const PipelineSynergyRequest& r, Progress& prog
     w.PutVector(g + "/vaf_by_rank", Eigen::Map<const Eigen::VectorXd>(vafs.data(), static_cast<Eigen::Index>(vafs.size())));
     w.PutJsonAttribute(g, "summary",
                        {{"algorithm", x.nnmf.algorithm},
-                        {"termination", ToString(x.nnmf.status)},
-                        {"message", x.nnmf.message},
+                        {"termination", ToString(x.nnmf.outcome.termination)},
+                        {"message", x.nnmf.outcome.message},
                         {"iterations", x.nnmf.iterations},
                         {"best_restart", x.nnmf.best_restart},
                         {"rejected_updates", x.nnmf.rejected_updates},
@@ -262,8 +262,8 @@ std::string RunMatrixSynergies(const MatrixSynergyRequest& r, Progress& progress
   w.PutAttribute("/", "source", r.source);
   w.PutJsonAttribute("/", "summary",
                      {{"algorithm", result.algorithm},
-                      {"termination", ToString(result.status)},
-                      {"message", result.message},
+                      {"termination", ToString(result.outcome.termination)},
+                      {"message", result.outcome.message},
                       {"iterations", result.iterations},
                       {"best_restart", result.best_restart},
                       {"sparseness", std::vector<double>(result.sparseness.data(),

@@ -82,7 +82,7 @@ TEST_F(CmcStage, PipelineWritesValidArtefactsIndependentOfTheThreadCount) {
     EXPECT_GE(A.minCoeff(), 0.01);
     EXPECT_LE(A.maxCoeff(), 1.0);
     const nlohmann::json s = a.JsonAttribute(g, "summary");
-    EXPECT_EQ(s["status"], "complete");
+    EXPECT_EQ(s["termination"], "CONVERGENCE") << s["message"];
     EXPECT_EQ(s["contact_samples"], 0) << m;  // the prescribed movements never touch the hole
     EXPECT_EQ(s["solver"]["nonconverged_windows"], 0) << m;
   }

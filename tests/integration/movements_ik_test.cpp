@@ -50,7 +50,7 @@ TEST(MovementsIk, PaperMovementsRoundTripThroughTheArmKinematics) {
     EXPECT_LT(worst_pos, 1e-6) << m.name;
     EXPECT_LT(worst_ang, 1e-6) << m.name;
     EXPECT_LT(worst_joint, 1e-6) << m.name;
-    EXPECT_EQ(m.solution.summary.termination, "CONVERGENCE") << m.name;
+    EXPECT_TRUE(m.solution.summary.outcome.converged()) << m.name << ": " << m.solution.summary.outcome.message;
   }
   EXPECT_GE(set.min_basic_lowest_point_height, o.approach.stop_above_contact);
 }

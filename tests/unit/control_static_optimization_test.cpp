@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -53,7 +54,7 @@ TEST(StaticOptimization, PlantedInteriorOptimum) {
   const StaticOptimizationProblem p =
       ProblemWithEliminatedForm(C, C * u_star + w, std::numeric_limits<double>::infinity(), &rng);
   const StaticOptimizationResult r = SolveStaticOptimization(p, Eigen::VectorXd::Constant(kMuscles, 0.5));
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
   EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((r.reserve_control - w).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT(r.kkt_residual, 1e-10);
@@ -85,7 +86,7 @@ TEST(StaticOptimization, PlantedOptimumWithActiveBounds) {
         Eigen::VectorXd(Eigen::VectorXd::Constant(kMuscles, 1.0)),
         Eigen::VectorXd(Random(kMuscles, 1, &rng, 0.0, 1.0))}) {
     const StaticOptimizationResult r = SolveStaticOptimization(p, start);
-    EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-8) << r.termination << " sub " << r.subproblems << " it " << r.iterations;
+    EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-8) << r.outcome.message << " sub " << r.subproblems << " it " << r.iterations;
     EXPECT_LT(r.kkt_residual, 1e-8);
     EXPECT_LT(r.constraint_residual, 1e-9);
   }
@@ -123,7 +124,7 @@ TEST(StaticOptimization, WindowedProblemFindsThePlantedStationaryPoint) {
   Eigen::VectorXd start = u_star;
   for (int i = 0; i < kMuscles; ++i) start[i] += 0.01 * ((i % 3) - 1);
   const StaticOptimizationResult r = SolveStaticOptimization(p, start, literal);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
   EXPECT_LT((r.excitation - u_star).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT((r.reserve_control - w).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT(r.constraint_residual, 1e-9);
@@ -133,7 +134,7 @@ TEST(StaticOptimization, WindowedProblemFindsThePlantedStationaryPoint) {
   for (double s0 : {0.02, 1.0}) {
     const StaticOptimizationResult f =
         SolveStaticOptimization(p, Eigen::VectorXd::Constant(kMuscles, s0), literal);
-    EXPECT_TRUE(f.converged) << f.termination;
+    EXPECT_TRUE(f.outcome.converged()) << f.outcome.message;
     EXPECT_LT(f.kkt_residual, 1e-8);
     EXPECT_LT(f.constraint_residual, 1e-9);
     EXPECT_GE(f.excitation.minCoeff(), 0.02);
@@ -166,7 +167,7 @@ TEST(StaticOptimization, ActivationCostIsAnExactQpInThePredictedActivations) {
   StaticOptimizationProblem p = ProblemWithEliminatedForm(C, C * a_star + w, 0.010, &rng);
   p.activation = a0;
   const StaticOptimizationResult r = SolveStaticOptimization(p, a0);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
   EXPECT_LT((r.predicted_activation - a_star).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((r.reserve_control - w).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT(r.kkt_residual, 1e-12);
@@ -197,7 +198,7 @@ TEST(StaticOptimization, ActivationChangeTermHasThePlantedOptimum) {
     ASSERT_LT(a_star[i], ActivationAfterWindow(1.0, a0[i], 0.01, ActivationDynamics{}).activation);
   }
   const StaticOptimizationResult r = SolveStaticOptimization(p, a0, o);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
   EXPECT_LT((r.predicted_activation - a_star).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((r.reserve_control - v).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_NEAR(r.cost, a_star.squaredNorm() + v.squaredNorm() + w * (a_star - a0).squaredNorm(), 1e-12);
@@ -241,7 +242,79 @@ TEST(StaticOptimization, BadDataIsRejected) {
   StaticOptimizationOptions o;
   o.excitation_min = 0.5;
   o.excitation_max = 0.4;
-  EXPECT_THROW(o.validate(), InputError);
+  try {
+    o.validate();
+    ADD_FAILURE() << "accepted excitation_min > excitation_max";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "excitation_min");
+    EXPECT_NE(std::string(e.what()).find("got 0.5"), std::string::npos) << e.what();
+  }
+}
+
+// "Converged" means every subproblem converged (header), not only the last one. The planted
+// case (found by a search over seeds and iteration limits): with max_iterations = 4 the first
+// active-set subproblem stops at its limit and all 15 later ones converge, so the end point
+// is a KKT point and only the count of stopped subproblems can tell.
+TEST(StaticOptimization, ASubproblemStoppedByItsIterationLimitIsNotConvergence) {
+  std::mt19937 rng(45);
+  const Eigen::MatrixXd C = Random(kDofs, kMuscles, &rng, -1.0, 1.0);
+  Eigen::VectorXd w = Random(kDofs, 1, &rng, -1.0, 1.0);
+  w *= 1.5 / (C.transpose() * w).maxCoeff();
+  const Eigen::VectorXd u_star = (C.transpose() * w).cwiseMax(0.02).cwiseMin(1.0);
+  StaticOptimizationProblem p = ProblemWithEliminatedForm(C, C * u_star + w, 0.01, &rng);
+  p.activation = Random(kMuscles, 1, &rng, 0.05, 0.5);
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(kMuscles, 0.5);
+  StaticOptimizationOptions tight;
+  tight.max_iterations = 4;
+  const StaticOptimizationResult r = SolveStaticOptimization(p, start, tight);
+  EXPECT_EQ(r.unconverged_subproblems, 1);
+  EXPECT_GT(r.subproblems, 2);
+  EXPECT_LT(r.kkt_residual, 1e-8) << "the trap: the end point itself passes the KKT test";
+  EXPECT_FALSE(r.outcome.converged()) << r.outcome.message;
+  EXPECT_TRUE(r.outcome.IsSolutionUsable());
+  EXPECT_NE(r.outcome.message.find("max_iterations 4"), std::string::npos) << r.outcome.message;
+  // With the default limit every subproblem converges.
+  const StaticOptimizationResult d = SolveStaticOptimization(p, start);
+  EXPECT_EQ(d.unconverged_subproblems, 0);
+  EXPECT_TRUE(d.outcome.converged()) << d.outcome.message;
+}
+
+// The header promises InputError for bad sizes (they are the caller's data), naming the field.
+TEST(StaticOptimization, InconsistentSizesAreInputErrorsNamingTheField) {
+  std::mt19937 rng(5);
+  const StaticOptimizationProblem p = ProblemWithEliminatedForm(Random(kDofs, kMuscles, &rng, 0, 1),
+                                                                Eigen::VectorXd::Zero(kDofs), 0.01, &rng);
+  struct Case {
+    const char* field;
+    std::function<void(StaticOptimizationProblem&)> edit;
+  };
+  const std::vector<Case> cases = {
+      {"qddot_passive", [](StaticOptimizationProblem& q) { q.qddot_passive.resize(kDofs - 1); }},
+      {"qddot_per_force", [](StaticOptimizationProblem& q) { q.qddot_per_force.conservativeResize(kDofs, kMuscles - 1); }},
+      {"qddot_per_reserve", [](StaticOptimizationProblem& q) { q.qddot_per_reserve.conservativeResize(kDofs - 1, kDofs); }},
+      {"force_offset", [](StaticOptimizationProblem& q) { q.force_offset.resize(kMuscles + 1); }},
+      {"activation", [](StaticOptimizationProblem& q) { q.activation.resize(3); }},
+      {"activation_dynamics", [](StaticOptimizationProblem& q) { q.activation_dynamics.pop_back(); }},
+      {"reserve_optimal_torque", [](StaticOptimizationProblem& q) { q.reserve_optimal_torque.resize(2); }},
+  };
+  for (const Case& c : cases) {
+    StaticOptimizationProblem bad = p;
+    c.edit(bad);
+    try {
+      SolveStaticOptimization(bad, p.activation);
+      ADD_FAILURE() << c.field << ": accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << c.field << ": not an InputError: " << e.what();
+    }
+  }
+  try {
+    SolveStaticOptimization(p, Eigen::VectorXd::Constant(kMuscles - 2, 0.1));
+    ADD_FAILURE() << "accepted a warm start of the wrong size";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "warm_start") << e.what();
+  }
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ TEST(InverseKinematics, TrajectoryRoundTripToMicrometreAndMicroradian) {
   const Eigen::MatrixXd q_true = SmoothJointPath(Eigen::VectorXd::Zero(5), n, h);
   const IkTargets targets = TargetsFromFk(chain, q_true, h);
   const IkResult r = SolveTrajectoryIk(chain, targets, Eigen::VectorXd::Constant(5, 0.05));
-  EXPECT_EQ(r.summary.termination, "CONVERGENCE") << r.summary.message;
+  EXPECT_TRUE(r.summary.outcome.converged()) << r.summary.outcome.message;
   double worst_pos = 0, worst_ang = 0;
   for (int k = 0; k < n; ++k) {
     const PoseVector p = chain.Pose(r.q.row(k).transpose());

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 
 #include "pipeline/model/arm.h"
 #include "pipeline/model/coupled_wrist.h"
@@ -103,16 +102,40 @@ TEST(ArmMomentArms, AntagonistsHaveOppositeSigns) {
   }
 }
 
-TEST(ArmMomentArms, PrintTableAtInsertionPosture) {
+// At the insertion posture (the default state) each muscle acts on the joints it crosses and
+// on no other, with at least 5 mm on its principal joint, and works near its optimal fiber
+// length: l_m/l_opt in [0.5, 1.5], where Thelen's active force–length curve is above
+// exp(−0.25/0.45) = 0.57 (Eq. 3). Which joints each muscle crosses is anatomy (docs/method.md
+// §1: shoulder/elbow muscles, forearm muscles, wrist muscles that also cross the elbow).
+TEST(ArmMomentArms, EachMuscleActsOnItsJointsNearOptimalLengthAtInsertionPosture) {
   const Arm& arm = DefaultArm();
-  SimTK::State s = arm.DefaultState();
+  const SimTK::State s = arm.DefaultState();
   const Eigen::MatrixXd R = arm.MomentArms(s);
-  const Eigen::VectorXd l = arm.MuscleTendonLengths(s), lm = arm.fiber_lengths(s);
-  std::printf("%-8s %9s %9s %9s %9s %9s | l_mt[m]  l_m/l_opt\n", "muscle", "sh_rot", "elbow", "pro_sup", "dev", "flex");
-  for (int i = 0; i < arm.num_muscles(); ++i) {
-    std::printf("%-8s", arm.muscle_names()[i].c_str());
-    for (int k = 0; k < 5; ++k) std::printf(" %9.2f", R(i, k) * 1000);
-    std::printf(" | %.4f  %.3f\n", l[i], lm[i] / arm.muscle_parameters()[i].optimal_fiber_length);
+  const Eigen::VectorXd lm = arm.fiber_lengths(s);
+  enum { kSh = 1, kEl = 2, kPro = 4, kDev = 8, kFlex = 16 };
+  struct Muscle {
+    const char* name;
+    int crosses;
+    int principal;  // coordinate index
+  };
+  const int kWrist = kEl | kPro | kDev | kFlex;
+  const Muscle table[] = {
+      {"SUBSC", kSh, 0},          {"TMIN", kSh, 0},        {"BIClong", kSh | kEl | kPro, 1}, {"BRA", kEl, 1},
+      {"TRIlong", kSh | kEl, 1},  {"TRIlat", kEl, 1},      {"TRImed", kEl, 1},               {"SUP", kPro, 2},
+      {"PT", kEl | kPro, 2},      {"PQ", kPro, 2},         {"ECRL", kWrist, 3},              {"ECRB", kWrist, 4},
+      {"ECU", kWrist, 3},         {"FCR", kWrist, 4},      {"FCU", kWrist, 3},               {"PL", kWrist, 4},
+  };
+  ASSERT_EQ(arm.num_muscles(), 16);
+  for (const Muscle& m : table) {
+    const int i = MuscleIndex(arm, m.name);
+    for (int k = 0; k < 5; ++k) {
+      if (m.crosses & (1 << k)) continue;
+      EXPECT_LT(std::abs(R(i, k)), 1e-6) << m.name << " does not cross coordinate " << k;
+    }
+    EXPECT_GE(std::abs(R(i, m.principal)), 5e-3) << m.name << " on coordinate " << m.principal;
+    const double ratio = lm[i] / arm.muscle_parameters()[i].optimal_fiber_length;
+    EXPECT_GE(ratio, 0.5) << m.name;
+    EXPECT_LE(ratio, 1.5) << m.name;
   }
 }
 

@@ -37,7 +37,7 @@ TEST(ContactSimulation, SettlesIntoAnalyticThreePointState) {
         SCOPED_TRACE(testing::Message() << "theta_x " << tx << " theta_y " << ty);
         const ContactCheckResult r = RunContactCheck(g, p, Tilted(tx, ty));
         ASSERT_TRUE(r.analytic.exists);
-        EXPECT_TRUE(r.at_rest) << r.message;
+        EXPECT_TRUE(r.at_rest) << r.outcome.message;
         EXPECT_FALSE(r.dropped_in);
         EXPECT_EQ(r.num_contacts, 3);
         EXPECT_LT(r.error, 2e-5) << "settled (" << r.x << ", " << r.y << ", " << r.z
@@ -54,7 +54,7 @@ TEST(ContactSimulation, SlidesFromThePapersInitialOffset) {
   o.x = -22.9e-3;
   o.y = 35.8e-3;
   const ContactCheckResult r = RunContactCheck(PegHoleGeometry(), ContactParameters(), o);
-  EXPECT_TRUE(r.at_rest) << r.message;
+  EXPECT_TRUE(r.at_rest) << r.outcome.message;
   EXPECT_LT(r.error, 2e-5);
 }
 
@@ -83,12 +83,12 @@ TEST(ContactSimulation, PassesTheMouthBelowCriticalTiltOnly) {
   for (auto t : {std::pair<double, double>{4, 0}, {0, -4}, {3, 3}}) {
     const ContactCheckResult r = RunContactCheck(g, p, Tilted(t.first, t.second));
     EXPECT_FALSE(r.analytic.exists);
-    EXPECT_TRUE(r.dropped_in) << t.first << " " << t.second << ": " << r.message;
+    EXPECT_TRUE(r.dropped_in) << t.first << " " << t.second << ": " << r.outcome.message;
   }
   const ContactCheckResult r6 = RunContactCheck(g, p, Tilted(6, 0));
   EXPECT_TRUE(r6.analytic.exists);
   EXPECT_FALSE(r6.dropped_in);
-  EXPECT_TRUE(r6.at_rest) << r6.message;
+  EXPECT_TRUE(r6.at_rest) << r6.outcome.message;
   EXPECT_LT(r6.error, 4e-5);  // compliance error grows like 1/tan(theta)
 }
 
@@ -99,7 +99,7 @@ TEST(ContactSimulation, PenetrationUnderAssemblyLoads) {
     ContactCheckOptions o = Tilted(17.3, 0);
     o.push_force = push;
     const ContactCheckResult r = RunContactCheck(g, p, o);
-    ASSERT_TRUE(r.at_rest) << r.message;
+    ASSERT_TRUE(r.at_rest) << r.outcome.message;
     EXPECT_LT(r.settled_penetration, 3e-6) << push;  // clearance is 150 um
     EXPECT_GE(r.max_penetration, r.settled_penetration);
     EXPECT_LT(r.max_penetration, 2e-5) << push;      // 0.1 mm approach gap
@@ -108,7 +108,7 @@ TEST(ContactSimulation, PenetrationUnderAssemblyLoads) {
     f.x = 0.09;
     f.push_force = push;
     const ContactCheckResult rf = RunContactCheck(g, p, f);
-    ASSERT_TRUE(rf.at_rest) << rf.message;
+    ASSERT_TRUE(rf.at_rest) << rf.outcome.message;
     EXPECT_EQ(rf.num_contacts, 3);  // the rim's tripod
     EXPECT_LT(rf.settled_penetration, 1e-6);
     EXPECT_NEAR(rf.z, -std::pow(push / 3 / p.stiffness, 2.0 / 3), 1e-9);
@@ -122,7 +122,7 @@ TEST(ContactSimulation, LevelPegThatMissesStandsAcrossTheMouth) {
   o.x = 1e-3;
   o.push_force = 50;
   const ContactCheckResult r = RunContactCheck(PegHoleGeometry(), ContactParameters(), o);
-  EXPECT_TRUE(r.at_rest) << r.message;
+  EXPECT_TRUE(r.at_rest) << r.outcome.message;
   EXPECT_FALSE(r.dropped_in);
   EXPECT_EQ(r.num_contacts, 4);
   EXPECT_NEAR(r.z, -std::pow(50.0 / 4 / ContactParameters().stiffness, 2.0 / 3), 1e-9);

@@ -73,7 +73,7 @@ TEST(Nnmf, PlantedSparseSynergiesAreRecovered) {
   o.restarts = 4;
   o.seed = 9;
   const NnmfResult r = Nnmf(p.A, o);
-  EXPECT_TRUE(r.converged()) << r.message;
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
   const SynergyMatch match = MatchSynergies(p.W, r.W);
   for (int k = 0; k < 4; ++k) EXPECT_GE(match.cosine[k], 0.98) << "synergy " << k;
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.sparseness[k], target, 1e-6);
@@ -109,7 +109,7 @@ TEST(Nnmf, PlantedSynergiesUnconstrainedHals) {
     o.restarts = 3;
     o.extrapolate = extrapolate;
     const NnmfResult r = Nnmf(p.A, o);
-    EXPECT_TRUE(r.converged()) << r.message;
+    EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
     const SynergyMatch match = MatchSynergies(p.W, r.W);
     for (int k = 0; k < 4; ++k) EXPECT_GE(match.cosine[k], 0.98) << "synergy " << k;
     EXPECT_GE(r.vaf, p.true_vaf);
@@ -127,7 +127,7 @@ TEST(Nnmf, CoarseStartOnManyColumns) {
   o.restarts = 2;
   o.threads = 2;
   const NnmfResult r = Nnmf(p.A, o);
-  EXPECT_TRUE(r.converged()) << r.message;
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
   EXPECT_GT(r.coarse_iterations, 0);
   const SynergyMatch match = MatchSynergies(p.W, r.W);
   for (int k = 0; k < 4; ++k) EXPECT_GE(match.cosine[k], 0.98) << "synergy " << k;
@@ -278,9 +278,9 @@ TEST(Nnmf, NoiseFreeDataIsFitExactly) {
   o.tolerance = 0.0;  // only the exact-fit test (or the cap) can stop it
   o.max_iterations = 3000;
   const NnmfResult r = Nnmf(p.A, o);
-  EXPECT_TRUE(r.converged()) << r.message;
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
   EXPECT_GT(r.vaf, 1.0 - 1e-12);
-  EXPECT_NE(r.message.find("exact fit"), std::string::npos) << r.message;
+  EXPECT_NE(r.outcome.message.find("exact fit"), std::string::npos) << r.outcome.message;
 }
 
 TEST(Nnmf, LargeRanksUseTheGeneralKernel) {
@@ -305,10 +305,10 @@ TEST(Nnmf, IterationCapGivesNoConvergence) {
   o.max_iterations = 3;
   o.restarts = 1;
   const NnmfResult r = Nnmf(p.A, o);
-  EXPECT_EQ(r.status, NnmfTermination::kNoConvergence);
-  EXPECT_FALSE(r.converged());
+  EXPECT_EQ(r.outcome.termination, Termination::kNoConvergence);
+  EXPECT_FALSE(r.outcome.converged());
   EXPECT_EQ(r.iterations, 3);
-  EXPECT_NE(r.message.find("max_iterations"), std::string::npos);
+  EXPECT_NE(r.outcome.message.find("max_iterations"), std::string::npos);
 }
 
 // Runs Nnmf expecting InputError whose message contains `field`.
