@@ -2,6 +2,7 @@
 // stderr — for the table-driven command-line tests.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -10,6 +11,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/common/warnings.h"
 
 namespace msk::testing {
 
@@ -45,6 +48,8 @@ inline ToolResult RunTool(const std::string& tool, const std::vector<std::string
   r.err = Slurp(err);
   std::remove(out.c_str());
   std::remove(err.c_str());
+  // The stages' libraries must not print warnings either (tests/common/warning_guard.cpp).
+  for (const std::string& line : WarningLines(r.err)) ADD_FAILURE() << tool << " printed a warning: " << line;
   return r;
 }
 
