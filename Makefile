@@ -25,18 +25,25 @@ STAGE_ARGS := --model $(MODEL) --experiment $(EXPERIMENT) --threads $(THREADS)
 
 have = $(wildcard stages/msk-$(1)/main.cpp)
 
-.PHONY: all deps build test test-unit test-integration test-regression demo bench clean FORCE \
-        movements cmc synergies trials report docs
+.PHONY: all deps build test test-unit test-integration test-regression demo bench clean \
+        movements cmc synergies trials report docs reference reference-trials sanitize
 
 all: build
 
-deps:
-	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+# The package check runs only when debian-packages.txt is newer than its stamp (a warm
+# `make demo` must not ask dpkg about every package): one dpkg-query call lists what is
+# installed, and only what is missing goes to apt-get.
+DEPS_STAMP := $(BUILD)/.deps-installed
+deps: $(DEPS_STAMP)
+$(DEPS_STAMP): debian-packages.txt
+	@installed=$$(dpkg-query -W -f='$${Package} $${Status}\n' $(PACKAGES) 2>/dev/null | awk '/install ok installed/ {print $$1}'); \
+	missing=$$(for p in $(PACKAGES); do echo "$$installed" | grep -qx "$$p" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "make deps: installing" $$missing; \
 	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing \
 	  || { $(SUDO) apt-get update && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; }; \
 	fi
+	@mkdir -p $(@D) && touch $@
 
 $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja
@@ -52,16 +59,23 @@ test-unit test-integration test-regression: build
 	cd $(BUILD) && ctest --output-on-failure -j 2 -L $(@:test-%=%)
 
 # ---------------------------------------------------------------- artefacts
-# Executables are rebuilt on demand; ninja leaves them untouched (mtime
-# unchanged) when nothing changed, so artefacts are not needlessly redone.
-$(BIN)/msk-%: FORCE | $(BUILD)/build.ninja
+# Executables: every goal that runs a stage goes through `build` first (one ninja call for
+# all of them; ninja leaves an unchanged binary's mtime alone, so artefacts are not needlessly
+# redone). Here they are only made when missing, so a warm run checks no binary twice.
+$(BIN)/msk-%: | $(BUILD)/build.ninja
 	@cmake --build $(BUILD) --target msk-$* > /dev/null
 
-# Section stamps: the canonical JSON of the experiment sections a stage reads.
-$(OUT)/.config/%.json: $(EXPERIMENT) $(BIN)/msk-inspect FORCE
+# Section stamps: the canonical JSON of the experiment sections a stage reads, recomputed
+# only when the experiment (or msk-inspect) is newer than the last check (.checked), and
+# rewritten only when its content changes, so a stage re-runs only when its sections did.
+$(OUT)/.config/%.checked: $(EXPERIMENT) $(BIN)/msk-inspect
 	@mkdir -p $(@D)
-	@$(BIN)/msk-inspect --stage-config msk-$* $(EXPERIMENT) > $@.tmp
-	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+	@$(BIN)/msk-inspect --stage-config msk-$* $(EXPERIMENT) > $(@:.checked=.json).tmp
+	@if cmp -s $(@:.checked=.json).tmp $(@:.checked=.json); then rm -f $(@:.checked=.json).tmp; \
+	 else mv $(@:.checked=.json).tmp $(@:.checked=.json); fi
+	@touch $@
+$(OUT)/.config/%.json: $(OUT)/.config/%.checked ;
+.PRECIOUS: $(OUT)/.config/%.checked $(OUT)/.config/%.json
 
 $(OUT)/movements.h5: $(BIN)/msk-movements $(MODEL) $(OUT)/.config/movements.json
 	$(BIN)/msk-movements $(STAGE_ARGS) --out $@
@@ -114,6 +128,50 @@ demo: build
 
 _no_stages:
 	@echo "no pipeline stage exists yet"
+
+# ---------------------------------------------------------------- stored reference datasets
+# datasets/reference/ci/: each stage's input and expected output on the ci experiment, for
+# tests/regression/reference_datasets_test.cpp. Regenerate only for a deliberate, explained
+# change of results (datasets/reference/README.md). Paths are relative to the repository, so
+# the artefacts' provenance does not name this machine. `make reference-trials` redoes only
+# the trials and the report summary (for gain changes: the stages before them are untouched).
+REF        := datasets/reference/ci
+REF_EXP    := datasets/experiments/ci.json
+REF_MODEL  := datasets/models/arm16.json
+REF_ARGS    = --model $(REF_MODEL) --experiment $(REF_EXP) --threads $(THREADS) --force --quiet
+REF_CONDITIONS := $(shell $(PY) -c 'import json,sys; print(" ".join(json.load(open(sys.argv[1]))["conditions"]))' $(REF_EXP) 2>/dev/null)
+
+reference: build
+	@mkdir -p $(REF)
+	$(BIN)/msk-movements $(REF_ARGS) --out $(REF)/movements.h5
+	$(BIN)/msk-cmc $(REF_ARGS) --in $(REF)/movements.h5 --out $(REF)/activations.h5
+	$(BIN)/msk-synergies $(REF_ARGS) --in $(REF)/activations.h5 $(REF)/movements.h5 --out $(REF)/synergies.h5
+	@$(MAKE) --no-print-directory reference-trials
+
+reference-trials: build
+	@mkdir -p $(REF)/trials
+	rm -f $(REF)/trials/*.h5
+	for c in $(REF_CONDITIONS); do \
+	  $(BIN)/msk-trials $(REF_ARGS) --condition $$c --in $(REF)/synergies.h5 $(REF)/activations.h5 \
+	    --out $(REF)/trials/$$c.h5 || exit 1; done
+	tmp=$$(mktemp -d) && $(BIN)/msk-report $(REF_ARGS) --in $(REF)/movements.h5 $(REF)/activations.h5 \
+	  $(REF)/synergies.h5 $(REF_CONDITIONS:%=$(REF)/trials/%.h5) --out $$tmp/report \
+	  && cp $$tmp/report/summary.json $(REF)/summary.json; rc=$$?; rm -rf $$tmp; exit $$rc
+
+# ---------------------------------------------------------------- sanitizers
+# The whole suite built with AddressSanitizer (+ LeakSanitizer) and UndefinedBehaviorSanitizer
+# in its own build directory, at -O1 with Eigen's asserts on (never NDEBUG: Simbody,
+# CMakeLists.txt). Any report fails the test that triggered it: UBSan halts on the first
+# error, ASan/LSan exit non-zero. Durations and why CI does (not) run it: docs/benchmarks.md §5.
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Sanitize \
+	  -DCMAKE_CXX_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" -DCMAKE_C_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+	cmake --build $(SANITIZE_BUILD)
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j 2 --timeout 3600
 
 # Benchmarks (Google Benchmark binaries in $(BUILD)/bench, plus scripts).
 bench: build
