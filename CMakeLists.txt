@@ -57,7 +57,7 @@ add_custom_target(msk_git_describe
   COMMENT "" VERBATIM)
 
 # ---------------------------------------------------------------- libmsk
-# One static library per room (DESIGN.md §2), linked along the allowed
+# One static library per room (docs/design.md §2), linked along the allowed
 # dependencies; `msk` is all of them. A test named <room>_*_test.cpp links only
 # its room, so a half-finished file in another room does not break it.
 set(MSK_ROOMS core io model kinematics control synergy sim runners)

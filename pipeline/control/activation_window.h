@@ -1,5 +1,5 @@
 // Activation after one CMC window: how a constant excitation u over [t, t+T] maps to the
-// activation a(t+T), in closed form (METHOD.md Eq. 1–2).
+// activation a(t+T), in closed form (docs/method.md Eq. 1–2).
 //
 // Eq. 1–2: ȧ = (u − a)/τ,  τ = τ_act(0.5 + 1.5a) if u > a,  τ_deact/(0.5 + 1.5a) otherwise.
 // With u constant, a(t) moves monotonically from a₀ towards u and never crosses it, so one

@@ -1,4 +1,4 @@
-// Computed muscle control (METHOD.md §3): excitations that make a musculoskeletal plant
+// Computed muscle control (docs/method.md §3): excitations that make a musculoskeletal plant
 // (cmc_plant.h) track a prescribed joint trajectory q_d(t), and the activations they produce.
 //
 // For every sample k of the movement (t_k = k·h, the controller rate), at the plant's state:

@@ -7,7 +7,7 @@
 // held constant over each Advance.
 //
 // Linearize() returns, at the current state with positions, speeds and fiber states frozen,
-//   q̈ = q̈₀ + B_m·F + B_r·τ_res                         (Eq. 6, DESIGN.md §6)
+//   q̈ = q̈₀ + B_m·F + B_r·τ_res                         (Eq. 6, docs/design.md §6)
 //   F  = F_offset + F_slope ⊙ a                          (tendon force affine in activation)
 // B_r is the response to unit generalised torques (M⁻¹ for a tree without constraints), so
 // it must be invertible; B_r⁻¹·B_m is then the moment-arm matrix Rᵀ(q) [N·m per N].

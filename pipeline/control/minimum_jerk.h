@@ -1,4 +1,4 @@
-// Minimum-jerk profiles (METHOD.md Eq. 13–14) and rest-to-rest chains of them.
+// Minimum-jerk profiles (docs/method.md Eq. 13–14) and rest-to-rest chains of them.
 //
 // One segment from θI to θF in t_F seconds (Eq. 13–14):
 //   θd(t) = θI + (θF − θI)·s(σ),  s(σ) = 10σ³ − 15σ⁴ + 6σ⁵,  σ = t / t_F ∈ [0, 1]
@@ -8,7 +8,7 @@
 // so a chain of such segments through way-points is C² (position, velocity, acceleration
 // continuous; jerk jumps at the way-points).
 //
-// The basic movements of METHOD §3 ("a rotation with a minimum-jerk profile that accelerates
+// The basic movements of docs/method.md §3 ("a rotation with a minimum-jerk profile that accelerates
 // in both directions") use `BasicProfile::kSwing`: 0 → +A → −A → 0 with segment durations
 // T/4, T/2, T/4. Every segment then has the same peak speed 7.5·A/T (s'max = 1.875), the
 // peg swings to both sides of the start pose by A, and the acceleration takes both signs

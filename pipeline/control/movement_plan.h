@@ -1,4 +1,4 @@
-// The prescribed movements CMC turns into activations (METHOD.md §2 stage 1, §3), as
+// The prescribed movements CMC turns into activations (docs/method.md §2 stage 1, §3), as
 // task-space peg-pose targets sampled at the controller rate, and their joint-space form by
 // whole-trajectory inverse kinematics (pipeline/kinematics/inverse_kinematics.h).
 //

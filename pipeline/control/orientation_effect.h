@@ -2,7 +2,7 @@
 // per unit activation of each muscle, with every other force as it is,
 //   E = J_θ · B_m · diag(∂F/∂a)    [2 × n_muscles, rad/s² per unit activation]
 // J_θ = ∂(θx, θy)/∂q (rows 3–4 of Arm::PegPoseJacobian), B_m = ∂q̈/∂F (the acceleration map,
-// DESIGN §6) and ∂F/∂a the tendon force's slope in activation of the equilibrium model at the
+// docs/design.md §6) and ∂F/∂a the tendon force's slope in activation of the equilibrium model at the
 // state's fiber lengths (thelen_muscle.h ActuationAtState). msk-cmc records it at the first
 // sample of every movement; msk-synergies uses it to tell which synergy of a DoF turns the peg
 // in its + direction ("effect" ordering, docs/synergies.md).

@@ -1,10 +1,10 @@
-// The static optimisation of one CMC window (METHOD.md Eq. 16–17), solved with Ceres.
+// The static optimisation of one CMC window (docs/method.md Eq. 16–17), solved with Ceres.
 //
 //   min  Σᵢ cᵢ² + Σⱼ xⱼ²
 //   s.t. q̈(u, x) = q̈*                                                (Eq. 17)
 //        u_min ≤ uᵢ ≤ u_max                                           (default [0.02, 1])
 // with the accelerations an affine map of the actuator forces at the current state
-// (positions, velocities and fiber states frozen over the window, DESIGN.md §6):
+// (positions, velocities and fiber states frozen over the window, docs/design.md §6):
 //   q̈ = q̈₀ + B_m·F + B_r·diag(T_o)·x,        F = F_offset + F_slope ⊙ a⁺,
 // a⁺ = a(t+T; u) the activation reached after holding u for the look-ahead window T
 // (activation_window.h: Eq. 1–2 in closed form), F the tendon forces [N], and reserve
@@ -81,7 +81,7 @@ enum class MuscleCost {
 
 struct StaticOptimizationOptions {
   MuscleCost muscle_cost = MuscleCost::kActivation;
-  double excitation_min = 0.02;      // u_min [-] (METHOD §3)
+  double excitation_min = 0.02;      // u_min [-] (docs/method.md §3)
   double excitation_max = 1.0;       // u_max [-]
   // w of an added ½w‖a(t+T) − a(t)‖² (0 = Eq. 16 alone); see the header comment.
   double activation_change_weight = 0;

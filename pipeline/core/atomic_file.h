@@ -1,4 +1,4 @@
-// Crash-safe file replacement (DESIGN.md §3): content is written to a
+// Crash-safe file replacement (docs/design.md §3): content is written to a
 // temporary sibling, fsync'ed, renamed over the target, and the directory is
 // fsync'ed, so a reader sees either the old file, the new file, or nothing —
 // never half a file, even after SIGKILL or power loss.

@@ -1,4 +1,4 @@
-// Typed errors of msk and the exit codes stages turn them into (DESIGN.md §5).
+// Typed errors of msk and the exit codes stages turn them into (docs/design.md §5).
 //
 //   InputError      bad user input: missing/corrupt file, wrong schema, NaN,
 //                   wrong shape, unknown key, out-of-range value   -> exit 2
@@ -10,7 +10,7 @@
 // about, and says what was expected, e.g.
 //   datasets/experiments/paper.json: /cmc/kp: expected a number >= 0, got -1
 // Library code throws; only stages/ catch and map to exit codes. Never
-// silently "fix" an input (DESIGN.md §7).
+// silently "fix" an input (docs/design.md §7).
 #pragma once
 
 #include <stdexcept>

@@ -17,7 +17,7 @@
 
 namespace msk {
 
-struct StageGains {  // one row of METHOD §5's tables
+struct StageGains {  // one row of docs/method.md §5's tables
   double K_fb = 0, D_fb = 0, K_ff = 0, D_ff = 0, alpha = 0;
   double duration = 0;  // s
 };

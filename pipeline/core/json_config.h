@@ -1,5 +1,5 @@
 // Strict JSON configuration files, validated against JSON Schema files in
-// schemas/ with valijson (DESIGN.md §5). Schemas are the single source of
+// schemas/ with valijson (docs/design.md §5). Schemas are the single source of
 // truth: they carry types, ranges, required keys and additionalProperties:false,
 // so an unknown key, a missing key, a wrong type or an out-of-range value is
 // reported as

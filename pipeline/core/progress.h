@@ -1,4 +1,4 @@
-// Progress reporting on stderr (DESIGN.md §5): a redrawn bar when stderr is a
+// Progress reporting on stderr (docs/design.md §5): a redrawn bar when stderr is a
 // TTY, plain lines otherwise (logs, CI), nothing when quiet. Thread-safe, so
 // runners can report from TBB tasks. Library code receives a Progress& and
 // never prints directly.

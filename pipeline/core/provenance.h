@@ -1,4 +1,4 @@
-// Provenance of an artefact (DESIGN.md §3): which tool made it, from which
+// Provenance of an artefact (docs/design.md §3): which tool made it, from which
 // inputs (each with the sha256 it had), with which effective configuration and
 // seed. Stored as root attributes of every artefact.
 #pragma once

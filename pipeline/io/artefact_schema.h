@@ -1,7 +1,7 @@
 // The layout of one artefact kind, read from schemas/<kind>.schema.json (which
 // is itself checked against schemas/artefact.meta.schema.json). This table is
 // declared once and drives the writer's checks, the reader's checks,
-// msk-inspect and docs/artefacts.md (DESIGN.md §3, §7).
+// msk-inspect and docs/artefacts.md (docs/design.md §3, §7).
 #pragma once
 
 #include <nlohmann/json.hpp>

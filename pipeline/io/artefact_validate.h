@@ -23,7 +23,7 @@ enum class Completeness {
   kCheckpoint,  // a .partial: only what is there is checked
 };
 
-// Root attributes every artefact carries (DESIGN.md §3).
+// Root attributes every artefact carries (docs/design.md §3).
 extern const char* const kRootAttributes[7];
 
 std::vector<Problem> ValidateTree(const ArtefactTree& tree, const ArtefactSchema& schema,

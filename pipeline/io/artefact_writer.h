@@ -1,4 +1,4 @@
-// Writes one artefact (DESIGN.md §3) through its schema:
+// Writes one artefact (docs/design.md §3) through its schema:
 //   ArtefactWriter w("activations", "out/activations.h5", provenance);
 //   auto done = w.Resume();                 // completed units of a killed run
 //   for (movement not in done) {

@@ -3,7 +3,7 @@
 //
 // Pose vector p = [x, y, z, θx, θy, θz] (m, m, m, rad, rad, rad):
 //   (x, y, z)    centre of the peg's bottom face in the hole frame (origin at the centre of
-//                the hole's top surface, z up; METHOD.md §1);
+//                the hole's top surface, z up; docs/method.md §1);
 //   (θx, θy, θz) orientation of the peg frame in the hole frame as body-fixed X-Y-Z Euler
 //                angles, R_HP = Rx(θx)·Ry(θy)·Rz(θz) (euler_xyz.h).
 // Jacobian J = ∂p/∂q [6 × n_q]: rows 0–2 in m/rad, rows 3–5 in rad/rad (Euler-angle rates,

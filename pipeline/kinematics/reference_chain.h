@@ -3,7 +3,7 @@
 // upright with its bottom-face centre at (0, 40, 50) mm at q = 0 (hole frame, m, rad). Its
 // geometry is made up (not the MoBL model): the forearm slopes down along +y, rotations of
 // the peg about the hole's x and y axes come mostly from wrist flexion and pro/supination,
-// and the paper's initial state (METHOD §6) is reachable near q = 0. Used by tests and
+// and the paper's initial state (docs/method.md §6) is reachable near q = 0. Used by tests and
 // benchmarks of IK and the movement planner, where an exact FK/Jacobian is the oracle.
 #pragma once
 

@@ -158,7 +158,7 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
   mutable SimTK::CacheEntryIndex paths_cache_;
 };
 
-// Reserve ("virtual") actuators: one generalised torque per coordinate (METHOD §3).
+// Reserve ("virtual") actuators: one generalised torque per coordinate (docs/method.md §3).
 class Arm::ReserveElement : public SimTK::Force::Custom::Implementation {
  public:
   explicit ReserveElement(const SimTK::GeneralForceSubsystem& forces) : forces_(forces) {}

@@ -1,5 +1,5 @@
-// msk::Arm — the 16-muscle 5-DoF arm on Simbody (METHOD.md §1, Eq. 1–6;
-// DESIGN.md §6; docs/model.md). Built from a ModelSpec (datasets/models/arm16.json).
+// msk::Arm — the 16-muscle 5-DoF arm on Simbody (docs/method.md §1, Eq. 1–6;
+// docs/design.md §6; docs/model.md). Built from a ModelSpec (datasets/models/arm16.json).
 //
 // Multibody: ground —pin(shoulder_rot)→ humerus —pin(elbow_flexion)→ ulna
 //   —pin(pro_sup)→ radius —CoupledWrist(deviation, flexion)→ hand (+ peg welded).
@@ -49,7 +49,7 @@ inline Vector6d PegPoseVector(const PegPose& p) {
 }
 
 // q̈ = qddot0 + B·[F_t (n_muscles, N); τ_res (5, N m)] at a fixed state
-// (positions and velocities), DESIGN.md §6. qddot0 [rad/s²] holds gravity,
+// (positions and velocities), docs/design.md §6. qddot0 [rad/s²] holds gravity,
 // Coriolis, joint limits/damping and contact at that state.
 struct AccelerationMap {
   Vector5d qddot0 = Vector5d::Zero();

@@ -1,4 +1,4 @@
-// Error-controlled forward integration of an Arm state (DESIGN.md §6,
+// Error-controlled forward integration of an Arm state (docs/design.md §6,
 // docs/model.md §6):
 //   esdirk    (default) L-stable ESDIRK (ARK3(2)4L[2]SA, or ARK4(3)6L[2]SA),
 //             simplified Newton with the arm's structured Jacobian

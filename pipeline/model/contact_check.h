@@ -1,7 +1,7 @@
-// The free-peg contact check (the ARIE "bowl", METHOD.md §2 stage 2): a peg
+// The free-peg contact check (the ARIE "bowl", docs/method.md §2 stage 2): a peg
 // whose orientation is held fixed and whose position is free (a Translation
 // mobilizer) is pushed down onto the hole from a start offset and integrated
-// with CPodes (BDF + Newton, DESIGN.md §6; order limit 2 because BDF orders
+// with CPodes (BDF + Newton, docs/design.md §6; order limit 2 because BDF orders
 // >= 3 sustain the lightly damped contact vibration; true integrator states at
 // every check, no interpolation) until it comes to rest or drops into the hole. Its settled bottom-face centre is compared with the analytic
 // three-point-contact position (AnalyticThreePointContact).

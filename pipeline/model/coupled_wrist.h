@@ -1,5 +1,5 @@
 // The coupled 2-dof wrist of the source model (radiocarpal + wrist_hand
-// joints, METHOD.md §1, docs/model.md "Wrist"), as one Simbody mobilizer with
+// joints, docs/method.md §1, docs/model.md "Wrist"), as one Simbody mobilizer with
 // no constraints, so q̈ = M⁻¹(τ − c) holds for the whole arm (CMC needs that).
 //
 // Coordinates u = (dev, flex) [rad]. Frames: F = wrist centre fixed in the

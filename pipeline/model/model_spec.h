@@ -47,7 +47,7 @@ struct PinJointSpec {
   Vec3d axis{};                 // unit, in the joint frame
 };
 
-// The coupled wrist (source joints radiocarpal + wrist_hand, METHOD.md §1):
+// The coupled wrist (source joints radiocarpal + wrist_hand, docs/method.md §1):
 //   R_radius_proximalrow = Rot(a_dev, dev) · Rot(a_flex, k_rc·flex)
 //   hand origin          = proximal_row · hand_origin_in_proximal_row
 //   R_proximalrow_hand   = Rot(b_dev, g(dev)) · Rot(b_flex, k_wh·flex)

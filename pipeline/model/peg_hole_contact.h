@@ -1,4 +1,4 @@
-// Peg-hole contact as a SimTK::Force::Custom (DESIGN.md §6, docs/contact.md).
+// Peg-hole contact as a SimTK::Force::Custom (docs/design.md §6, docs/contact.md).
 // The contact set and the per-contact law are in peg_hole_contact_points.h;
 // this class only maps frames and applies the forces to the peg's body.
 //

@@ -1,5 +1,5 @@
 // Analytic peg-hole contact detection and the per-contact force law
-// (DESIGN.md §6, docs/contact.md). Plain Eigen, no Simbody, so it can be
+// (docs/design.md §6, docs/contact.md). Plain Eigen, no Simbody, so it can be
 // tested and reused alone; PegHoleContact (peg_hole_contact.h) wraps it as a
 // SimTK::Force::Custom.
 //

@@ -1,5 +1,5 @@
 // Peg-hole geometry, contact parameters, peg pose and the analytic
-// three-point-contact state (METHOD.md §1-2). Plain Eigen/STL: no Simbody here,
+// three-point-contact state (docs/method.md §1-2). Plain Eigen/STL: no Simbody here,
 // so other rooms and tests can use it cheaply.
 //
 // Frames (all SI: m, rad):
@@ -29,7 +29,7 @@
 
 namespace msk {
 
-// The peg and hole solids. Defaults are the paper's (METHOD.md §1): peg radius
+// The peg and hole solids. Defaults are the paper's (docs/method.md §1): peg radius
 // 37.5 mm, hole radius 37.65 mm (clearance 0.15 mm).
 struct PegHoleGeometry {
   double peg_radius = 0.0375;        // r [m]
@@ -43,12 +43,12 @@ struct PegHoleGeometry {
 
   double clearance() const { return hole_radius - peg_radius; }
   // theta* = acos(r / R): below this tilt the peg's cross-section at the top
-  // surface fits into the mouth and no three-point state exists (METHOD §2).
+  // surface fits into the mouth and no three-point state exists (docs/method.md §2).
   double critical_tilt() const;
 };
 
 // Hunt-Crossley normal force and regularised Coulomb/Stribeck friction
-// (DESIGN.md §6; defaults: mu_s 0.15, mu_d 0.1, mu_v 0 from METHOD.md §1).
+// (docs/design.md §6; defaults: mu_s 0.15, mu_d 0.1, mu_v 0 from docs/method.md §1).
 //   normal:   f_n = k delta^1.5 (1 + 1.5 c d(delta)/dt), clamped at f_n >= 0
 //   friction: |f_t| = f_n [min(v/v_t, 1) (mu_d + 2 (mu_s - mu_d)/(1 + (v/v_t)^2))
 //                          + mu_v v],   opposite to the slip velocity
@@ -82,7 +82,7 @@ Eigen::Matrix3d RotationFromPose(const PegPose& pose);
 // at theta_y = +-pi/2). p_H: bottom-face centre in H [m].
 PegPose PoseFromRotation(const Eigen::Matrix3d& R_HP, const Eigen::Vector3d& p_H);
 
-// The analytic three-point-contact state (METHOD.md §2) for a peg with fixed
+// The analytic three-point-contact state (docs/method.md §2) for a peg with fixed
 // orientation (theta_x, theta_y; theta_z has no effect) pushed down onto the
 // hole: the bottom of the ARIE "bowl".
 //

@@ -1,4 +1,4 @@
-// Thelen 2003 muscle (METHOD.md §1, Eq. 1–5) as pure functions; see the header
+// Thelen 2003 muscle (docs/method.md §1, Eq. 1–5) as pure functions; see the header
 // for the equations and docs/muscle.md for the differences from OpenSim 4.
 #include "pipeline/model/thelen_muscle.h"
 

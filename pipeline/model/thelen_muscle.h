@@ -1,5 +1,5 @@
 // Thelen 2003 equilibrium musculotendon model, as OpenSim 4's Thelen2003Muscle,
-// written as pure functions (no Simbody, no state objects). METHOD.md §1,
+// written as pure functions (no Simbody, no state objects). docs/method.md §1,
 // Eq. 1–5; docs/muscle.md lists every constant and every difference from OpenSim.
 //
 // Notation (all forces normalised by F0 unless the name says [N]):
@@ -70,7 +70,7 @@ struct ThelenParameters {
   // but never below 0.01·l_opt (OpenSim gives 0 for α0 = 0; see docs/muscle.md).
   double minimum_fiber_length() const;
   // ε_toe = 99·e0T·e³/(166·e³ − 67) [-] and k_lin = 0.67/(e0T − ε_toe) [-]
-  // (METHOD.md §1; the exact values behind Thelen's rounded ε_toe = 0.609·e0T).
+  // (docs/method.md §1; the exact values behind Thelen's rounded ε_toe = 0.609·e0T).
   double tendon_toe_strain() const;
   double tendon_linear_stiffness() const;
 };

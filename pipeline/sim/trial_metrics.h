@@ -1,4 +1,4 @@
-// Metrics of one assembly trial (DESIGN §4 of the project's docs/trials.md §4):
+// Metrics of one assembly trial (docs/design.md §4 of the project's docs/trials.md §4):
 //   orientation error: mean over the ticks of stages 2–3 of (|θx − θd,x| + |θy − θd,y|)/2,
 //     against the TRUE orientation (with low-precision feedback the controller sees a rounded
 //     θ, the metric does not); the same over stage 2 and over stage 3 alone;

@@ -1,4 +1,4 @@
-// One simulated trial of the arm (DESIGN.md §1 msk-trials, §6): a fixed-rate
+// One simulated trial of the arm (docs/design.md §1 msk-trials, §6): a fixed-rate
 // controller (zero-order hold) on top of the error-controlled integrator, and a
 // recorder of time series at the controller rate.
 //

@@ -1,4 +1,4 @@
-// Synergies of the pipeline (METHOD.md §4): l = 2 synergies per DoF from the
+// Synergies of the pipeline (docs/method.md §4): l = 2 synergies per DoF from the
 // activation matrices of the two basic movements θx and θy, ordered so that
 // column 1 is the positive-direction synergy, and combined into the signed
 // synergies the ILC drives (Eq. 27–29).
@@ -10,7 +10,7 @@
 // Column order: s(t) = sign(q̈_θ(t)) ∈ {−1, 0, +1}; the synergy whose intensity
 // H_k(t) has the larger Pearson correlation with s(t) is the positive-direction
 // synergy and comes first ("the synergy intensities correlate with
-// positive/negative acceleration", METHOD.md §4).
+// positive/negative acceleration", docs/method.md §4).
 //
 //   W^C_θ = W_θ(:,1)/‖W_θ(:,1)‖² − W_θ(:,2)/‖W_θ(:,2)‖²            (Eq. 29)
 //   W^C   = [W^C_θx, W^C_θy] ∈ R^{16×2}                              (Eq. 27–28)

@@ -1,5 +1,5 @@
 // Non-negative matrix factorisation with an optional sparseness constraint on W
-// (METHOD.md §4, Eq. 19–25).
+// (docs/method.md §4, Eq. 19–25).
 //
 //   minimise  f(W, H) = ‖A − WH‖²_F   subject to  W ≥ 0, H ≥ 0              (Eq. 19)
 //             and, when options.sparseness_w is set,

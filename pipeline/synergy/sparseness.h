@@ -1,4 +1,4 @@
-// Hoyer sparseness and the sparseness-enforcing projection (METHOD.md §4).
+// Hoyer sparseness and the sparseness-enforcing projection (docs/method.md §4).
 //
 //   Sparseness(x) = (√n − ‖x‖₁/‖x‖₂) / (√n − 1)                         (Eq. 21)
 //   1 for a vector with one non-zero entry, 0 for a vector with all entries equal.

@@ -1,4 +1,4 @@
-// The shared `main` of every msk executable (DESIGN.md §5): CLI11 parsing,
+// The shared `main` of every msk executable (docs/design.md §5): CLI11 parsing,
 // --help/--version, and the mapping of typed errors to exit codes
 //   0 done, 2 bad input or usage, 3 numerical failure, 1 internal error.
 // The message goes to stderr as "<tool>: error: <message>". A stage's own main

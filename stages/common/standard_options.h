@@ -1,4 +1,4 @@
-// The flags every pipeline stage shares (DESIGN.md §5):
+// The flags every pipeline stage shares (docs/design.md §5):
 //   --model F --experiment F --in F… --out F [--threads N] [--seed N]
 //   [--force] [--print-config] [--progress|--quiet]
 // A stage declares which of them it takes; the parsed values land in

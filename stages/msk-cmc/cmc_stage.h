@@ -1,5 +1,5 @@
 // msk-cmc: computed muscle control of every movement of movements.h5 on the model →
-// activations.h5 (DESIGN.md §1, §3; METHOD §3). Movements run in parallel (runners/
+// activations.h5 (docs/design.md §1, §3; docs/method.md §3). Movements run in parallel (runners/
 // parallel_units.h, one ArmPlant per task, deterministic whatever --threads), each is a
 // checkpoint unit, and a killed run resumes from the checkpoint. This file maps files to
 // library calls (pipeline/control/cmc.h) and back.

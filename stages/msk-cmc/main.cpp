@@ -11,7 +11,7 @@
 int main(int argc, char** argv) {
   msk::stage::StandardOptions o;
   return msk::stage::Main(
-      argc, argv, {"msk-cmc", "Computed muscle control (METHOD §3): excitations and activations per movement"},
+      argc, argv, {"msk-cmc", "Computed muscle control (docs/method.md §3): excitations and activations per movement"},
       [&](CLI::App& app) { msk::stage::AddStandardOptions(app, o, msk::stage::kAll); },
       [&] {
         if (o.in.size() != 1) throw msk::InputError("", "--in", "expected exactly one movements.h5");

@@ -1,5 +1,5 @@
 // msk-movements: the experiment's approach and basic movements as peg-pose targets and, by
-// whole-trajectory IK on the model, joint trajectories → movements.h5 (DESIGN.md §1, §3).
+// whole-trajectory IK on the model, joint trajectories → movements.h5 (docs/design.md §1, §3).
 // This file maps files to library calls (pipeline/control/movement_plan.h) and back.
 #pragma once
 

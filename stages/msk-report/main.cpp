@@ -1,4 +1,4 @@
-// msk-report: the comparison report (DESIGN.md §4).
+// msk-report: the comparison report (docs/design.md §4).
 //   msk-report --experiment paper.json [--model arm16.json]
 //              --in out/movements.h5 out/activations.h5 out/synergies.h5 out/trials/*.h5 --out out/report
 // Missing artefacts or conditions are shown as missing on the page; bad ones exit 2.

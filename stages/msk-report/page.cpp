@@ -231,7 +231,7 @@ std::string RenderPage(const ReportInputs& in, const PageSections& figs, const s
                       " mm below the hole's top surface).",
                   ConditionsTable(in));
   body += Section("synergies", "Muscle synergies",
-                  "Sparse NNMF of the CMC activations of the two basic movements (METHOD §4): two synergies per DoF, one "
+                  "Sparse NNMF of the CMC activations of the two basic movements (docs/method.md §4): two synergies per DoF, one "
                   "per direction, combined into the signed synergies the ILC drives.",
                   Figures({figs.synergies.begin(), figs.synergies.begin() + std::min<size_t>(2, figs.synergies.size())}) +
                       SynergyTables(in) +
@@ -239,10 +239,10 @@ std::string RenderPage(const ReportInputs& in, const PageSections& figs, const s
                       SensitivityTable(in));
   body += Section("cmc", "Computed muscle control",
                   "How well the musculoskeletal arm tracks the prescribed movements whose activations the synergies come "
-                  "from (METHOD §3).",
+                  "from (docs/method.md §3).",
                   CmcTable(in) + Figures(figs.cmc));
   body += Section("assembly", "Assembly trials",
-                  "The four ARIE stages are shaded: 1 approach, 2 settle, 3 rotate, 4 insert (METHOD §2).",
+                  "The four ARIE stages are shaded: 1 approach, 2 settle, 3 rotate, 4 insert (docs/method.md §2).",
                   Figures(figs.assembly));
   body += Section("learning", "Iterative learning", "", Figures(figs.learning));
   body += Section("robustness", "Robustness to dysfunctional muscles",

@@ -84,7 +84,7 @@ struct ScopedDirectory {
   }
 };
 
-// The summary with its keys in DESIGN §4's order and the conditions in the
+// The summary with its keys in docs/design.md §4's order and the conditions in the
 // experiment's (the JSON is the same; people read it too).
 std::string SummaryText(const nlohmann::json& summary, const ReportInputs& in) {
   auto ordered = [](const nlohmann::json& j) { return nlohmann::ordered_json::parse(j.dump()); };

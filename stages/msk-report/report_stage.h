@@ -1,5 +1,5 @@
 // msk-report: out/report/ = index.html + figures/*.svg (gnuplot) + summary.json
-// (DESIGN.md §4) + key_table.txt (what `make demo` prints) + provenance.json.
+// (docs/design.md §4) + key_table.txt (what `make demo` prints) + provenance.json.
 // The report is built in a temporary sibling directory and replaces --out in
 // one atomic exchange, so a failed run (bad input: exit 2, gnuplot failure:
 // exit 1) leaves the previous report untouched and no half-written one.

@@ -10,7 +10,7 @@
 namespace msk::stage::report {
 namespace {
 
-// METHOD.md §6: the paper's results.
+// docs/method.md §6: the paper's results.
 constexpr double kPaperErrorPreciseDeg = 0.21;
 constexpr double kPaperErrorCoarseDeg = 0.41;
 constexpr int kPaperDysfunctional = 8;

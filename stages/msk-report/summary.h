@@ -1,5 +1,5 @@
-// summary.json (DESIGN.md §4, schemas/summary.schema.json) and the comparison
-// of our figures with the paper's (METHOD.md §6), shared by the page, the
+// summary.json (docs/design.md §4, schemas/summary.schema.json) and the comparison
+// of our figures with the paper's (docs/method.md §6), shared by the page, the
 // summary and the terminal table `make demo` prints.
 #pragma once
 

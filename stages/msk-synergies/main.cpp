@@ -1,4 +1,4 @@
-// msk-synergies: muscle synergies by sparse NNMF (METHOD §4).
+// msk-synergies: muscle synergies by sparse NNMF (docs/method.md §4).
 //   pipeline:  msk-synergies --experiment E --in activations.h5 movements.h5 --out synergies.h5
 //   external:  msk-synergies --in-matrix FILE.h5:/path --rank L [--sparseness S]
 //                            [--rank-sweep 1..K] --out nmf.h5
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   std::optional<double> sparseness, tolerance;
   return msk::stage::Main(
       argc, argv,
-      {"msk-synergies", "Muscle synergies by sparse non-negative matrix factorisation (Hoyer; METHOD §4)"},
+      {"msk-synergies", "Muscle synergies by sparse non-negative matrix factorisation (Hoyer; docs/method.md §4)"},
       [&](CLI::App& app) {
         app.add_option("--model", o.model, "model (optional: activations.h5 must have been made from it)")
             ->check(CLI::ExistingFile);

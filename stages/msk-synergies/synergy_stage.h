@@ -1,6 +1,6 @@
 // msk-synergies, the two ways in:
 //  - pipeline: activations.h5 (+ movements.h5 for the sign of each basic
-//    movement's acceleration) → synergies.h5 (METHOD §4, Eq. 19-29);
+//    movement's acceleration) → synergies.h5 (docs/method.md §4, Eq. 19-29);
 //  - external: any 2-D non-negative dataset FILE.h5:/path → nmf.h5 with W, H,
 //    VAF and optionally a VAF-versus-rank sweep.
 // This file maps artefacts to library calls (pipeline/synergy) and back; the

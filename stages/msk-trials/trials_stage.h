@@ -1,4 +1,4 @@
-// msk-trials: the ILC assembly trials of one condition (docs/trials.md; DESIGN §3–4) →
+// msk-trials: the ILC assembly trials of one condition (docs/trials.md; docs/design.md §3–4) →
 // out/trials/<condition>.h5. Reads the model, the experiment, synergies.h5 (W_C) and
 // activations.h5 (the approach excitations of stage 1), checks that they belong together
 // (same model, the synergies made from these activations, the same experiment sections),

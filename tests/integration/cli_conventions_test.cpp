@@ -1,5 +1,5 @@
 // Every msk executable in build/bin answers --help and --version with exit 0,
-// and a usage error (unknown flag) with exit 2 (DESIGN.md §5).
+// and a usage error (unknown flag) with exit 2 (docs/design.md §5).
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// msk-inspect and the shared CLI conventions (DESIGN.md §5): --help and
+// msk-inspect and the shared CLI conventions (docs/design.md §5): --help and
 // --version, exit codes 0/2, messages naming the file and the field.
 #include <gtest/gtest.h>
 

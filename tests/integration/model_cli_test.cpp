@@ -1,4 +1,4 @@
-// msk-model end to end: JSON on stdout, exit codes (DESIGN.md §5).
+// msk-model end to end: JSON on stdout, exit codes (docs/design.md §5).
 #include <gtest/gtest.h>
 
 #include <cmath>

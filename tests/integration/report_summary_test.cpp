@@ -1,4 +1,4 @@
-// msk-report's summary.json (DESIGN.md §4): valid against schemas/summary.schema.json,
+// msk-report's summary.json (docs/design.md §4): valid against schemas/summary.schema.json,
 // and its numbers are the artefacts' (last trial, degrees and mm); the key table
 // compares with the paper; a report of partial artefacts says what is missing.
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // msk-synergies end to end on planted data: activations whose intensities
 // follow the sign of each basic movement's acceleration must give back the
-// planted synergies, positive direction first (METHOD §4), and W_C (Eq. 29).
+// planted synergies, positive direction first (docs/method.md §4), and W_C (Eq. 29).
 // Bad inputs: exit 2, a message naming file and field, no output file.
 #include <gtest/gtest.h>
 

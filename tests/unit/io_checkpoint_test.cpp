@@ -1,4 +1,4 @@
-// Checkpoint/resume and crash safety of ArtefactWriter (DESIGN.md §3).
+// Checkpoint/resume and crash safety of ArtefactWriter (docs/design.md §3).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>

@@ -1,5 +1,5 @@
 // Table-driven: every way an artefact can be wrong gets its own message,
-// naming the file and the HDF5 path (DESIGN.md §3).
+// naming the file and the HDF5 path (docs/design.md §3).
 #include <gtest/gtest.h>
 
 #include <fstream>

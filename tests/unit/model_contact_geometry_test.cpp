@@ -1,5 +1,5 @@
 // Oracle tests of the peg-hole geometry (pipeline/model/peg_hole_geometry.h):
-// the closed-form three-point-contact state of METHOD.md §2 against an
+// the closed-form three-point-contact state of docs/method.md §2 against an
 // independent numerical solution of the contact conditions, its sign
 // conventions, the critical tilt, the Euler convention and validation.
 #include "pipeline/model/peg_hole_geometry.h"

@@ -1,6 +1,6 @@
 // Simulation oracles of the peg-hole contact on Simbody (CPodes):
 // the free peg with fixed orientation settles into the analytic three-point
-// state (METHOD.md §2) for tilts about x and y of both signs; the settle error
+// state (docs/method.md §2) for tilts about x and y of both signs; the settle error
 // is the contact compliance and vanishes like k^(-2/3); below theta* the peg
 // passes the mouth; penetration under assembly loads; static vs sliding
 // friction against the analytic creep speed; the Force::Custom on an

@@ -1,4 +1,4 @@
-// Oracles for activation dynamics (METHOD.md Eq. 1–2): the rate against its
+// Oracles for activation dynamics (docs/method.md Eq. 1–2): the rate against its
 // formula, the clamping, the analytic solution of the step response (the ODE is
 // separable), and the small-step time constants τ_act(0.5 + 1.5a) and
 // τ_deact/(0.5 + 1.5a).

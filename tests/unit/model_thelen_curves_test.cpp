@@ -1,5 +1,5 @@
 // Oracles for the Thelen 2003 force–length, tendon and pennation curves
-// (METHOD.md §1): closed forms, known points, continuity, analytic derivatives
+// (docs/method.md §1): closed forms, known points, continuity, analytic derivatives
 // against central finite differences, parameter validation.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Oracles for the equilibrium muscle (METHOD.md Eq. 3–5) on the 16 muscles of
+// Oracles for the equilibrium muscle (docs/method.md Eq. 3–5) on the 16 muscles of
 // reference/mobl_arms_16muscle_subset.json: planted states (choose l, v, a;
 // build l_mt so that Eq. 4 holds; recover v and l), Eq. 4 residual recomputed
 // from the curves, stiffnesses against finite differences, the l_min guard,

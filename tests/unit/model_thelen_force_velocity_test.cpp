@@ -1,4 +1,4 @@
-// Oracles for Thelen 2003's force–velocity relation (METHOD.md Eq. 5): the
+// Oracles for Thelen 2003's force–velocity relation (docs/method.md Eq. 5): the
 // inverse against METHOD's text written independently here, known points,
 // round trips over (a, f_L, v̂) in all four branches, continuity at the joints,
 // the lengthening asymptote, and analytic derivatives against central differences.
@@ -22,7 +22,7 @@ ThelenParameters Sample() {
   return p;
 }
 
-// METHOD.md §1 literally: v̂ = (0.25 + 0.75a)(F − a f_L)/b with the two b's, and
+// docs/method.md §1 literally: v̂ = (0.25 + 0.75a)(F − a f_L)/b with the two b's, and
 // the linear extrapolation (value and slope at the joint, slope by the
 // quotient rule written out here) for F <= 0 and F >= 0.95·a·f_L·F_len.
 double MethodVelocity(double a, double fl, double F) {

@@ -1,4 +1,4 @@
-// Synergies of the pipeline (METHOD.md §4, Eq. 27–29): direction ordering by
+// Synergies of the pipeline (docs/method.md §4, Eq. 27–29): direction ordering by
 // the sign of the acceleration, the signed combination, and the two-DoF call
 // on synthetic basic movements with planted positive/negative synergies.
 #include "pipeline/synergy/dof_synergies.h"

@@ -1,4 +1,4 @@
-// Oracle tests of the NNMF (METHOD.md Eq. 19–25): planted synergies are
+// Oracle tests of the NNMF (docs/method.md Eq. 19–25): planted synergies are
 // recovered, the sparseness target is met, the objective never increases,
 // restarts are deterministic at any thread count, rank 1 matches the
 // Perron–Frobenius/SVD answer, VAF never beats the SVD bound, and bad input
