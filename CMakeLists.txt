@@ -57,7 +57,7 @@ add_custom_target(msk_git_describe
   COMMENT "" VERBATIM)
 
 # ---------------------------------------------------------------- libmsk
-# One static library per room (DESIGN.md §2), linked along the allowed
+# One static library per room (docs/design.md §2), linked along the allowed
 # dependencies; `msk` is all of them. A test named <room>_*_test.cpp links only
 # its room, so a half-finished file in another room does not break it.
 set(MSK_ROOMS core io model kinematics control synergy sim runners)
@@ -141,12 +141,17 @@ endforeach()
 # ---------------------------------------------------------------- tests
 enable_testing()
 include(GoogleTest)
+# Fails a test when a library prints a warning (tests/common/warning_guard.cpp); compiled once,
+# linked as an object into every test binary (a static library would drop its registration).
+add_library(msk_warning_guard OBJECT ${CMAKE_SOURCE_DIR}/tests/common/warning_guard.cpp)
+target_include_directories(msk_warning_guard PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(msk_warning_guard PRIVATE GTest::gtest glog::glog)
 foreach(label unit integration regression)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${label}/*_test.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
     set(tgt ${label}_${name})
-    add_executable(${tgt} ${src})
+    add_executable(${tgt} ${src} $<TARGET_OBJECTS:msk_warning_guard>)
     set_target_properties(${tgt} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     string(REGEX MATCH "^[a-z]+" prefix ${name})
     if(label STREQUAL "unit" AND prefix IN_LIST MSK_ROOMS)
@@ -154,6 +159,7 @@ foreach(label unit integration regression)
     else()
       target_link_libraries(${tgt} PRIVATE msk msk_stage_common GTest::gtest GTest::gtest_main)
     endif()
+    target_link_libraries(${tgt} PRIVATE glog::glog)
     target_compile_definitions(${tgt} PRIVATE MSK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
     # Integration and regression tests run the stage executables.
     if(MSK_STAGE_TARGETS AND NOT label STREQUAL "unit")

@@ -1,4 +1,4 @@
-// Computed muscle control (METHOD.md §3): excitations that make a musculoskeletal plant
+// Computed muscle control (docs/method.md §3): excitations that make a musculoskeletal plant
 // (cmc_plant.h) track a prescribed joint trajectory q_d(t), and the activations they produce.
 //
 // For every sample k of the movement (t_k = k·h, the controller rate), at the plant's state:
@@ -58,6 +58,7 @@
 
 #include "pipeline/control/cmc_plant.h"
 #include "pipeline/control/static_optimization.h"
+#include "pipeline/core/outcome.h"
 
 namespace msk {
 
@@ -99,7 +100,10 @@ struct CmcOptions {
 };
 
 struct CmcSummary {
-  std::string status;                  // "complete"
+  // Converged when every window's static optimisation converged (StaticOptimizationResult's
+  // outcome); NoConvergence names how many did not and the worst KKT residual. A run that
+  // cannot go on (infeasible window, plant failure) throws instead.
+  Outcome outcome;
   Eigen::VectorXd rms_error;           // per DoF, RMS of q_d − q over the samples [rad]
   Eigen::VectorXd peak_error;          // per DoF, max |q_d − q| [rad]
   Eigen::VectorXd peak_reserve;        // per DoF, max |τ_res| [N·m]

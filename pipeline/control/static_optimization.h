@@ -1,10 +1,10 @@
-// The static optimisation of one CMC window (METHOD.md Eq. 16–17), solved with Ceres.
+// The static optimisation of one CMC window (docs/method.md Eq. 16–17), solved with Ceres.
 //
 //   min  Σᵢ cᵢ² + Σⱼ xⱼ²
 //   s.t. q̈(u, x) = q̈*                                                (Eq. 17)
 //        u_min ≤ uᵢ ≤ u_max                                           (default [0.02, 1])
 // with the accelerations an affine map of the actuator forces at the current state
-// (positions, velocities and fiber states frozen over the window, DESIGN.md §6):
+// (positions, velocities and fiber states frozen over the window, docs/design.md §6):
 //   q̈ = q̈₀ + B_m·F + B_r·diag(T_o)·x,        F = F_offset + F_slope ⊙ a⁺,
 // a⁺ = a(t+T; u) the activation reached after holding u for the look-ahead window T
 // (activation_window.h: Eq. 1–2 in closed form), F the tendon forces [N], and reserve
@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "pipeline/control/activation_window.h"
+#include "pipeline/core/outcome.h"
 
 namespace msk {
 
@@ -80,7 +81,7 @@ enum class MuscleCost {
 
 struct StaticOptimizationOptions {
   MuscleCost muscle_cost = MuscleCost::kActivation;
-  double excitation_min = 0.02;      // u_min [-] (METHOD §3)
+  double excitation_min = 0.02;      // u_min [-] (docs/method.md §3)
   double excitation_max = 1.0;       // u_max [-]
   // w of an added ½w‖a(t+T) − a(t)‖² (0 = Eq. 16 alone); see the header comment.
   double activation_change_weight = 0;
@@ -104,14 +105,16 @@ struct StaticOptimizationResult {
   double constraint_residual = 0;         // ‖q̈(u, x) − q̈*‖∞ [rad/s²] (round-off)
   int iterations = 0;                     // Ceres LM iterations, summed over subproblems
   int subproblems = 0;                    // active-set subproblems solved
-  std::string termination;                // CONVERGENCE | NO_CONVERGENCE (a subproblem hit
-                                          // max_iterations) | ACTIVE_SET_LIMIT
-  bool converged = false;                 // KKT reached and every subproblem converged
+  int unconverged_subproblems = 0;        // subproblems that hit max_iterations
+  // Converged: a KKT point reached and every subproblem converged. NoConvergence: the
+  // active-set loop ran out (4·n_m + 10 passes) or some subproblem hit max_iterations.
+  Outcome outcome;
 };
 
 // Solves one window. `warm_start` [n_m] is the previous window's solution in the optimised
 // variable (a⁺ for kActivation, u for kExcitation; clamped into the bounds).
-// Bad problem data (sizes, NaN) → InputError; singular B_r → NumericalError.
+// Bad problem data (sizes, NaN, warm start size) → InputError naming the field; singular
+// B_r → NumericalError.
 StaticOptimizationResult SolveStaticOptimization(const StaticOptimizationProblem& problem,
                                                  const Eigen::VectorXd& warm_start,
                                                  const StaticOptimizationOptions& options = {});

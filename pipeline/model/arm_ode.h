@@ -5,7 +5,7 @@
 //   y = [q (5) [rad] | u = q̇ (5) [rad/s] | z (2m): a_1..a_m [-], l_1..l_m [m]]
 // (z in Simbody's order: the muscle element's activations, then fiber lengths).
 //   f(y) = [q̇ | u̇ = M⁻¹(τ_applied − c) | ȧ_i = ActivationDerivative(u_i, a_i) |
-//           l̇_i = v_m(a_i, l_i, l_mt,i(q))]                          (METHOD Eq. 1–6)
+//           l̇_i = v_m(a_i, l_i, l_mt,i(q))]                          (docs/method.md Eq. 1–6)
 // Excitations and reserve torques are discrete variables of the State,
 // constant between edits.
 //

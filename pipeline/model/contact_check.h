@@ -1,7 +1,7 @@
-// The free-peg contact check (the ARIE "bowl", METHOD.md §2 stage 2): a peg
+// The free-peg contact check (the ARIE "bowl", docs/method.md §2 stage 2): a peg
 // whose orientation is held fixed and whose position is free (a Translation
 // mobilizer) is pushed down onto the hole from a start offset and integrated
-// with CPodes (BDF + Newton, DESIGN.md §6; order limit 2 because BDF orders
+// with CPodes (BDF + Newton, docs/design.md §6; order limit 2 because BDF orders
 // >= 3 sustain the lightly damped contact vibration; true integrator states at
 // every check, no interpolation) until it comes to rest or drops into the hole. Its settled bottom-face centre is compared with the analytic
 // three-point-contact position (AnalyticThreePointContact).
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/outcome.h"
 #include "pipeline/model/peg_hole_contact_points.h"
 #include "pipeline/model/peg_hole_geometry.h"
 
@@ -53,9 +54,9 @@ struct ContactCheckSample {
 };
 
 struct ContactCheckResult {
-  enum class Status { kAtRest, kDroppedIn, kTimeout };
-  Status status = Status::kTimeout;
-  std::string message;
+  // Converged: the peg came to rest or dropped in (which one: at_rest, dropped_in);
+  // NoConvergence: max_time ran out first. The message says which, when and at what speed.
+  Outcome outcome;
   double x = 0, y = 0, z = 0;        // final bottom-face centre in H [m]
   double max_penetration = 0;        // largest contact depth over the run (impact peak) [m]
   double settled_penetration = 0;    // largest contact depth at the end [m]
@@ -78,6 +79,7 @@ ContactCheckResult RunContactCheck(const PegHoleGeometry& geometry,
                                    const ContactParameters& params,
                                    const ContactCheckOptions& options);
 
-const char* ToString(ContactCheckResult::Status s);
+// "at-rest" | "dropped-in" | "timeout".
+const char* EndState(const ContactCheckResult& r);
 
 }  // namespace msk

@@ -18,7 +18,6 @@ namespace msk {
 
 enum class ModelFrame : int { kGround = 0, kHumerus, kUlna, kRadius, kProximalRow, kHand };
 inline constexpr int kNumModelFrames = 6;
-const char* ModelFrameName(ModelFrame frame);
 
 inline constexpr int kNumArmDofs = 5;
 // Coordinate order of every q, q̇, q̈, moment-arm column and reserve torque.
@@ -48,7 +47,7 @@ struct PinJointSpec {
   Vec3d axis{};                 // unit, in the joint frame
 };
 
-// The coupled wrist (source joints radiocarpal + wrist_hand, METHOD.md §1):
+// The coupled wrist (source joints radiocarpal + wrist_hand, docs/method.md §1):
 //   R_radius_proximalrow = Rot(a_dev, dev) · Rot(a_flex, k_rc·flex)
 //   hand origin          = proximal_row · hand_origin_in_proximal_row
 //   R_proximalrow_hand   = Rot(b_dev, g(dev)) · Rot(b_flex, k_wh·flex)

@@ -9,7 +9,7 @@
 // h the lowest point's height (the shipped start's, so every approach is as long), and the
 // body-fixed XYZ angles (θz = 0) have the peg axis R·e_z = (sin θy, −sin θx cos θy, cos θx cos θy)
 // = (sin θ cos φ, sin θ sin φ, cos θ):  θy = asin(sin θ cos φ),  θx = atan2(−sin θ sin φ, cos θ).
-// The paper's condition (METHOD §6) is |p| < R, R the hole radius.
+// The paper's condition (docs/method.md §6) is |p| < R, R the hole radius.
 //
 // How a start is put on the arm (docs/sweep.md §2): the arm's 5 DoF cannot move the peg
 // ±40 mm sideways at a fixed tilt (IK finds no posture within the joint ranges), so the

@@ -1,5 +1,5 @@
 // msk-sweep: the trials' controller over a grid of start states and feedback kinds, and over
-// random sets of dysfunctional muscles (docs/sweep.md; DESIGN §1, §3) → out/sweep.h5.
+// random sets of dysfunctional muscles (docs/sweep.md; docs/design.md §1, §3) → out/sweep.h5.
 // Reads the model, the experiment (its /sweep section), synergies.h5 (W_C) and, for the
 // learned controller, trials/<feedback>.h5 of each feedback kind it needs (h_ff of the final
 // trial). Every point is a checkpoint unit, computed in parallel (--threads; the result does

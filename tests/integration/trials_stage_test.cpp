@@ -77,7 +77,7 @@ TEST_F(TrialsStage, WritesAValidArtefactWithEveryTrialAndItsMetrics) {
   const Eigen::VectorXd curve = t.Vector("/learning_curve/mean_orientation_error");
   ASSERT_EQ(curve.size(), trials);
   for (int k = 1; k <= trials; ++k) {
-    char name[8];
+    char name[16];
     std::snprintf(name, sizeof name, "%04d", k);
     const std::string g = std::string("/trials/") + name;
     const nlohmann::json m = t.JsonAttribute(g, "metrics");
@@ -127,8 +127,9 @@ TEST_F(TrialsStage, DysfunctionalMusclesStayAtTheirMinimumFromStageTwoOn) {
   const std::vector<std::int64_t> stage = t.Ints("/trials/0001/stage");
   for (const std::string& m : off) {
     const Eigen::Index i = std::find(names.begin(), names.end(), m) - names.begin();
-    for (size_t k = 0; k < stage.size(); ++k)
+    for (size_t k = 0; k < stage.size(); ++k) {
       if (stage[k] >= 2) EXPECT_EQ(u(i, static_cast<Eigen::Index>(k)), 0.02) << m << " tick " << k;
+    }
   }
 }
 

@@ -58,8 +58,9 @@ TEST_F(PipelineCi, CmcMeetsTheTrackingReserveAndRangeCriteria) {
       const double rms = std::sqrt(err.col(j).squaredNorm() / static_cast<double>(err.rows()));
       EXPECT_LE(rms, 0.5 * kDeg) << m << " dof " << j;
       EXPECT_LE(err.col(j).cwiseAbs().maxCoeff(), 1.5 * kDeg) << m << " dof " << j;
-      if (!is_locked)
+      if (!is_locked) {
         EXPECT_LE(reserve.col(j).cwiseAbs().maxCoeff(), 0.1 * net.col(j).cwiseAbs().maxCoeff()) << m << " dof " << j;
+      }
     }
     const Eigen::MatrixXd A = a.Matrix(g + "/A");
     EXPECT_GE(A.minCoeff(), 0.01) << m;

@@ -45,7 +45,7 @@ TEST(StartPose, DescribeStartInvertsItForAnyDirection) {
 
 TEST(StartPose, ThePapersStartHasItsLowestPointInsideTheMouth) {
   // (−22.9, 35.8, 22.7) mm, (17.3°, 0.3°): the rim's lowest point lies r·cos(17.3°) = 35.8 mm
-  // from the axis towards −y, i.e. at y ≈ 0, 22 mm from the hole axis (METHOD §6).
+  // from the axis towards −y, i.e. at y ≈ 0, 22 mm from the hole axis (docs/method.md §6).
   Eigen::Matrix<double, 6, 1> pose;
   pose << -0.0229, 0.0358, 0.0227, 17.3 * kDeg, 0.3 * kDeg, 0;
   const StartGeometry g = DescribeStart(pose, kR);
