@@ -94,6 +94,7 @@ std::string SummaryText(const nlohmann::json& summary, const ReportInputs& in) {
     out[key] = key == std::string("conditions") ? nlohmann::ordered_json::object() : ordered(summary.at(key));
   for (const auto& name : in.expected_conditions)
     if (summary.at("conditions").contains(name)) out["conditions"][name] = ordered(summary["conditions"][name]);
+  if (summary.contains("sweep")) out["sweep"] = ordered(summary["sweep"]);
   return out.dump(2);
 }
 

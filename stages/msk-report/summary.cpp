@@ -6,6 +6,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/json_config.h"
 #include "stages/msk-report/figures.h"
+#include "stages/msk-report/sweep_claims.h"
 
 namespace msk::stage::report {
 namespace {
@@ -98,6 +99,7 @@ nlohmann::json BuildSummary(const ReportInputs& in, double report_wall_time_s) {
   for (const auto& [stage, t] : in.stage_wall_time_s) timing[stage] = t ? Finite(*t) : nlohmann::json(nullptr);
   timing["msk-report"] = report_wall_time_s;
   s["timing_s"] = timing;
+  if (in.sweep) s["sweep"] = SweepSummaryJson(in);
   const auto problems = JsonViolations(s, "summary");
   if (!problems.empty()) {
     std::string all;

@@ -69,6 +69,19 @@ std::vector<PaperRow> SweepComparison(const ReportInputs& in) {
   return rows;
 }
 
+nlohmann::json SweepSummaryJson(const ReportInputs& in) {
+  const SweepData& s = *in.sweep;
+  int reached = 0, inserted = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    reached += s.reached(i);
+    inserted += s.success[static_cast<size_t>(i)] != 0;
+  }
+  nlohmann::json claims = nlohmann::json::array();
+  for (const PaperRow& r : SweepComparison(in))
+    claims.push_back({{"claim", r.claim}, {"paper", r.paper}, {"msk", r.ours}, {"verdict", r.verdict}, {"rule", r.rule}});
+  return {{"points", s.size()}, {"reached", reached}, {"inserted", inserted}, {"claims", claims}};
+}
+
 std::string SweepTableText(const std::vector<PaperRow>& rows) {
   if (rows.empty()) return "";
   std::ostringstream out;

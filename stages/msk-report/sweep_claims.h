@@ -6,6 +6,8 @@
 //      per k over the random sets.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -16,6 +18,10 @@ namespace msk::stage::report {
 
 // Empty without a sweep.
 std::vector<PaperRow> SweepComparison(const ReportInputs& in);
+
+// summary.json's /sweep (schemas/summary.schema.json): point counts and the rows above.
+// Only called with a sweep.
+nlohmann::json SweepSummaryJson(const ReportInputs& in);
 
 // The same as plain text (make sweep prints it); "" without a sweep.
 std::string SweepTableText(const std::vector<PaperRow>& rows);

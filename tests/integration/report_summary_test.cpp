@@ -64,6 +64,7 @@ TEST(ReportSummary, FullRunMatchesTheSchemaAndTheArtefacts) {
   EXPECT_NEAR(s["timing_s"]["msk-trials"].get<double>(), 12 * 6 * 0.5, 1e-9);
   EXPECT_TRUE(s["timing_s"]["msk-synergies"].is_null());
   EXPECT_GT(s["timing_s"]["msk-report"].get<double>(), 0.0);
+  EXPECT_FALSE(s.contains("sweep"));  // no sweep.h5 among the inputs
 
   // The key table: what `make demo` prints.
   const std::string table = Slurp(dir / "report/key_table.txt");
@@ -93,6 +94,13 @@ TEST(ReportSummary, TheSchemaRefusesWhatDesignSection4DoesNotSay) {
   EXPECT_TRUE(broken([](nlohmann::json& j) { j["conditions"]["high-precision"]["mean_orientation_error_deg"] = -1; }));
   EXPECT_TRUE(broken([](nlohmann::json& j) { j["synergies"]["vaf"].erase("theta_y"); }));
   EXPECT_TRUE(broken([](nlohmann::json& j) { j["cmc"]["tracking_rms_deg"]["wave"] = nlohmann::json::object(); }));
+  const nlohmann::json sweep = {{"points", 7}, {"reached", 5}, {"inserted", 2}, {"claims", nlohmann::json::array()}};
+  EXPECT_FALSE(broken([&](nlohmann::json& j) { j["sweep"] = sweep; }));
+  EXPECT_TRUE(broken([&](nlohmann::json& j) { j["sweep"] = sweep; j["sweep"].erase("reached"); }));
+  EXPECT_TRUE(broken([&](nlohmann::json& j) {
+    j["sweep"] = sweep;
+    j["sweep"]["claims"].push_back({{"claim", "c"}, {"paper", "p"}, {"msk", "m"}, {"verdict", "maybe"}, {"rule", "r"}});
+  }));
 }
 
 TEST(ReportSummary, MissingConditionsAndArtefactsAreShownAsMissing) {

@@ -135,6 +135,23 @@ TEST_F(SweepStage, WritesEveryPointAndTheShippedStartReproducesTheTrialsFinalTri
                         std::to_string(out_ok) + "/" + std::to_string(out_n)),
             std::string::npos) << claims;
   EXPECT_NE(claims.find("inserts with 8 dysfunctional muscles"), std::string::npos) << claims;
+
+  // summary.json carries the same: its counts are recounted here from the points.
+  const nlohmann::json summary = nlohmann::json::parse(testing::Slurp(File("report/summary.json")));
+  ASSERT_TRUE(summary.contains("sweep")) << summary.dump(2);
+  int reached = 0, inserted = 0;
+  for (const std::string& p : s.Instances("/points")) {
+    const std::string status = s.Strings("/points/" + p + "/status").at(0);
+    reached += status != "start-unreachable" && status != "approach-failed";
+    inserted += static_cast<int>(s.Ints("/points/" + p + "/success").back());
+  }
+  EXPECT_EQ(summary["sweep"]["points"], part.size());
+  EXPECT_EQ(summary["sweep"]["reached"], reached);
+  EXPECT_EQ(summary["sweep"]["inserted"], inserted);
+  ASSERT_EQ(summary["sweep"]["claims"].size(), 2u);  // one feedback kind, one k
+  EXPECT_NE(summary["sweep"]["claims"][0]["msk"].get<std::string>().find("inside: " + std::to_string(in_ok) + "/"),
+            std::string::npos);
+  EXPECT_NE(claims.find(summary["sweep"]["claims"][1]["msk"].get<std::string>()), std::string::npos);
 }
 
 TEST_F(SweepStage, SameDatasetsAtOneThread) {
