@@ -10,6 +10,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/require.h"
+#include "pipeline/core/units.h"
 
 namespace msk {
 namespace {
@@ -284,17 +285,16 @@ CmcResult RunCmc(CmcPlant& plant, const JointTrajectory& movement, const CmcOpti
 std::vector<std::string> CheckCmcCriteria(const CmcResult& r, const CmcCriteria& c) {
   std::vector<std::string> failures;
   const CmcSummary& s = r.summary;
-  constexpr double kDeg = 57.29577951308232;
   for (Eigen::Index i = 0; i < s.rms_error.size(); ++i) {
     const std::string name = i < static_cast<Eigen::Index>(r.coordinate_names.size())
                                  ? r.coordinate_names[i]
                                  : std::to_string(i);
     if (s.rms_error[i] > c.max_rms_error)
-      failures.push_back(name + ": tracking RMS " + FormatNumber(s.rms_error[i] * kDeg) + " deg > " +
-                         FormatNumber(c.max_rms_error * kDeg));
+      failures.push_back(name + ": tracking RMS " + FormatNumber(s.rms_error[i] * kDegPerRad) + " deg > " +
+                         FormatNumber(c.max_rms_error * kDegPerRad));
     if (s.peak_error[i] > c.max_peak_error)
-      failures.push_back(name + ": tracking peak " + FormatNumber(s.peak_error[i] * kDeg) + " deg > " +
-                         FormatNumber(c.max_peak_error * kDeg));
+      failures.push_back(name + ": tracking peak " + FormatNumber(s.peak_error[i] * kDegPerRad) + " deg > " +
+                         FormatNumber(c.max_peak_error * kDegPerRad));
     const bool locked = std::find(r.locked_coordinates.begin(), r.locked_coordinates.end(), i) != r.locked_coordinates.end();
     if (!locked && s.peak_reserve[i] > c.max_reserve_ratio * s.peak_net_torque[i])
       failures.push_back(name + ": peak reserve " + FormatNumber(s.peak_reserve[i]) + " N m > " +

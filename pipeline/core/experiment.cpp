@@ -5,12 +5,12 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/json_config.h"
 #include "pipeline/core/provenance.h"
+#include "pipeline/core/units.h"
 
 namespace msk {
 namespace {
 
 constexpr double kMm = 1e-3;
-constexpr double kDeg = M_PI / 180.0;
 
 StageGains Gains(const nlohmann::json& j) {
   StageGains g;
@@ -46,7 +46,7 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.controller_rate = doc.at("/controller/rate_hz"_json_pointer);
   for (int i = 0; i < 3; ++i) {
     e.initial_position[i] = doc.at("/initial_state/position_mm"_json_pointer)[i].get<double>() * kMm;
-    e.initial_orientation[i] = doc.at("/initial_state/orientation_deg"_json_pointer)[i].get<double>() * kDeg;
+    e.initial_orientation[i] = doc.at("/initial_state/orientation_deg"_json_pointer)[i].get<double>() * kRadPerDeg;
   }
   const auto& task = doc.at("task");
   e.clearance = task.at("clearance_mm").get<double>() * kMm;
@@ -59,9 +59,9 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.approach_stop_above_contact = mv.at("/approach/stop_above_contact_mm"_json_pointer).get<double>() * kMm;
   for (const auto& [name, slot] : {std::make_pair("theta_x", &e.theta_x), std::make_pair("theta_y", &e.theta_y)}) {
     const auto& b = mv.at(name);
-    slot->amplitude = b.at("amplitude_deg").get<double>() * kDeg;
+    slot->amplitude = b.at("amplitude_deg").get<double>() * kRadPerDeg;
     slot->duration = b.at("duration_s").get<double>();
-    slot->centre = {b.at("centre_deg")[0].get<double>() * kDeg, b.at("centre_deg")[1].get<double>() * kDeg};
+    slot->centre = {b.at("centre_deg")[0].get<double>() * kRadPerDeg, b.at("centre_deg")[1].get<double>() * kRadPerDeg};
   }
   if (mv.contains("basic_position_mm")) {
     const auto& p = mv.at("basic_position_mm");
@@ -73,7 +73,7 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.ik.smoothness_weight = ik.at("smoothness_weight");
   e.ik.max_iterations = ik.at("max_iterations");
   e.ik.max_position_residual = ik.at("max_position_residual_mm").get<double>() * kMm;
-  e.ik.max_orientation_residual = ik.at("max_orientation_residual_deg").get<double>() * kDeg;
+  e.ik.max_orientation_residual = ik.at("max_orientation_residual_deg").get<double>() * kRadPerDeg;
   const auto& cmc = doc.at("cmc");
   e.cmc.window = cmc.at("window_s");
   e.cmc.kp = cmc.at("kp");
@@ -93,7 +93,7 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.synergies.direction = syn.at("direction");
   e.u_L = doc.at("/excitation_limits/u_L"_json_pointer);
   e.u_U = doc.at("/excitation_limits/u_U"_json_pointer);
-  e.quantisation_step = doc.at("/feedback/quantisation_step_deg"_json_pointer).get<double>() * kDeg;
+  e.quantisation_step = doc.at("/feedback/quantisation_step_deg"_json_pointer).get<double>() * kRadPerDeg;
   for (const char* fb : {"high-precision", "low-precision"}) {
     const auto& g = doc.at("gains").at(fb);
     e.gains[fb] = {Gains(g.at("settle")), Gains(g.at("rotate"))};

@@ -3,12 +3,12 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/model/wrap_ellipsoid.h"
 
 namespace msk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 
 double Cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }

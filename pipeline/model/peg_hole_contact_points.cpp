@@ -4,10 +4,11 @@
 #include <cmath>
 #include <functional>
 
+#include "pipeline/core/units.h"
+
 namespace msk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2 * kPi;
 // Samples used only to bracket the (at most four) extrema of a smooth
 // trigonometric function along a circle; the extremum itself is then found to

@@ -8,11 +8,11 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/require.h"
+#include "pipeline/core/units.h"
 
 namespace msk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string Describe(double x) {
   std::ostringstream s;

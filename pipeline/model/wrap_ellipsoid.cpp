@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 
 namespace msk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Plain 3-vectors for the inner loops (SimTK's Vec3 arithmetic goes through

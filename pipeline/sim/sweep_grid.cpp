@@ -5,13 +5,13 @@
 #include <set>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/synergy/random.h"
 
 namespace msk {
 namespace {
 
 constexpr double kMm = 1e-3;
-constexpr double kDeg = M_PI / 180.0;
 
 SweepController ControllerFrom(const nlohmann::json& j) {
   SweepController c;
@@ -22,7 +22,7 @@ SweepController ControllerFrom(const nlohmann::json& j) {
 
 std::vector<double> Radians(const nlohmann::json& degrees) {
   std::vector<double> out;
-  for (const auto& d : degrees) out.push_back(d.get<double>() * kDeg);
+  for (const auto& d : degrees) out.push_back(d.get<double>() * kRadPerDeg);
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/experiment.h"
 #include "pipeline/core/provenance.h"
+#include "pipeline/core/units.h"
 #include "pipeline/io/artefact_reader.h"
 #include "pipeline/io/artefact_writer.h"
 #include "pipeline/model/arm.h"
@@ -22,7 +23,6 @@ namespace msk::stage {
 namespace {
 
 const std::vector<std::string> kMovements = {"approach", "theta_x", "theta_y"};
-constexpr double kDeg = 57.29577951308232;
 
 
 nlohmann::json OptionsJson(const CmcOptions& o, const ArmPlantOptions& p, const ArmOptions& arm) {
@@ -78,8 +78,8 @@ nlohmann::json SummaryJson(const CmcResult& r, const Unit& u, const std::vector<
   nlohmann::json per_dof = nlohmann::json::object();
   for (size_t i = 0; i < r.coordinate_names.size(); ++i) {
     const double ratio = s.peak_net_torque[i] > 0 ? s.peak_reserve[i] / s.peak_net_torque[i] : 0.0;
-    per_dof[r.coordinate_names[i]] = {{"tracking_rms_deg", s.rms_error[i] * kDeg},
-                                      {"tracking_peak_deg", s.peak_error[i] * kDeg},
+    per_dof[r.coordinate_names[i]] = {{"tracking_rms_deg", s.rms_error[i] * kDegPerRad},
+                                      {"tracking_peak_deg", s.peak_error[i] * kDegPerRad},
                                       {"reserve_peak_Nm", s.peak_reserve[i]},
                                       {"net_torque_peak_Nm", s.peak_net_torque[i]},
                                       {"reserve_ratio", ratio}};
@@ -214,8 +214,8 @@ std::string RunCmcStage(const CmcRequest& r, Progress& progress) {
         w.Checkpoint(g);
         char line[200];
         std::snprintf(line, sizeof line, "%s: %.2f s in %.2f s wall, tracking RMS max %.3f deg, peak max %.3f deg%s",
-                      name.c_str(), c.summary.duration_s, u.wall_time_s, c.summary.rms_error.maxCoeff() * kDeg,
-                      c.summary.peak_error.maxCoeff() * kDeg, failures.empty() ? "" : " (criteria NOT met)");
+                      name.c_str(), c.summary.duration_s, u.wall_time_s, c.summary.rms_error.maxCoeff() * kDegPerRad,
+                      c.summary.peak_error.maxCoeff() * kDegPerRad, failures.empty() ? "" : " (criteria NOT met)");
         progress.Note("msk-cmc: " + std::string(line));
         for (const std::string& f : failures) progress.Note("msk-cmc: " + name + ": " + f);
       },

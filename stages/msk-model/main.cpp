@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/model/arm.h"
 #include "pipeline/model/contact_check.h"
 #include "pipeline/model/moment_arm_sweep.h"
@@ -27,7 +28,7 @@
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using msk::kRadPerDeg;
 
 std::vector<double> ToStd(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -42,7 +43,7 @@ msk::Vector5d ParseQDeg(const std::string& text, const msk::Arm& arm) {
     if (k >= 5) throw msk::InputError("", "--q-deg", "expected 5 comma-separated angles in degrees");
     try {
       size_t used = 0;
-      q[k] = std::stod(item, &used) * kDeg;
+      q[k] = std::stod(item, &used) * kRadPerDeg;
       if (used != item.size()) throw std::invalid_argument(item);
     } catch (const std::exception&) {
       throw msk::InputError("", "--q-deg", "not a number: \"" + item + "\"");
@@ -62,7 +63,7 @@ nlohmann::json MomentArms(const std::string& model, const std::string& q_deg) {
   arm.SetQ(s, q);
   const Eigen::MatrixXd R = arm.MomentArms(s), Rfd = arm.MomentArmsByFiniteDifference(s);
   nlohmann::json out = {{"model", model}, {"coordinates", arm.coordinate_names()}, {"q_rad", ToStd(q)},
-                        {"q_deg", ToStd(q / kDeg)}, {"finite_difference_step_rad", 1e-6}, {"units", "m"}};
+                        {"q_deg", ToStd(q / kRadPerDeg)}, {"finite_difference_step_rad", 1e-6}, {"units", "m"}};
   double worst = 0;
   nlohmann::json muscles = nlohmann::json::array();
   for (int i = 0; i < arm.num_muscles(); ++i) {
@@ -98,9 +99,9 @@ msk::MomentArmSweepOptions ParseSweep(const std::string& text, const msk::Arm& a
       throw msk::InputError("", "--sweep", "not a number: \"" + parts[k + 1] + "\"");
     }
   }
-  o.from = v[0] * kDeg;
-  o.to = v[1] * kDeg;
-  o.step = v[2] * kDeg;
+  o.from = v[0] * kRadPerDeg;
+  o.to = v[1] * kRadPerDeg;
+  o.step = v[2] * kRadPerDeg;
   try {
     o.validate();
   } catch (const msk::InputError& e) {
@@ -130,14 +131,14 @@ std::string MomentArmSweepText(const std::string& model, const std::string& q_de
     out << "\n";
     for (size_t j = 0; j < sw.q.size(); ++j)
       for (int i = 0; i < arm.num_muscles(); ++i) {
-        out << sw.q[j] / kDeg << "," << mn[i] << "," << sw.length[j][i];
+        out << sw.q[j] / kRadPerDeg << "," << mn[i] << "," << sw.length[j][i];
         for (int c = 0; c < 5; ++c) out << "," << sw.R[j](i, c);
         out << "\n";
       }
     return out.str();
   }
   std::vector<double> qdeg;
-  for (double q : sw.q) qdeg.push_back(q / kDeg);
+  for (double q : sw.q) qdeg.push_back(q / kRadPerDeg);
   nlohmann::json muscles = nlohmann::json::object();
   for (int i = 0; i < arm.num_muscles(); ++i) {
     nlohmann::json m = {{"length_m", nlohmann::json::array()}};
@@ -154,16 +155,16 @@ std::string MomentArmSweepText(const std::string& model, const std::string& q_de
   const msk::StepChange worst = msk::MaxStepChange(sw);
   nlohmann::json out = {{"model", model},
                         {"coordinates", cn},
-                        {"sweep", {{"coordinate", cn[o.coordinate]}, {"from_deg", o.from / kDeg},
-                                   {"to_deg", o.to / kDeg}, {"step_deg", o.step / kDeg}}},
-                        {"base_q_deg", ToStd(o.base / kDeg)},
+                        {"sweep", {{"coordinate", cn[o.coordinate]}, {"from_deg", o.from / kRadPerDeg},
+                                   {"to_deg", o.to / kRadPerDeg}, {"step_deg", o.step / kRadPerDeg}}},
+                        {"base_q_deg", ToStd(o.base / kRadPerDeg)},
                         {"q_deg", qdeg},
                         {"units", "m"},
                         {"muscles", muscles},
                         {"max_step_change_m", worst.value}};
   if (worst.muscle >= 0)
     out["max_step_change_at"] = {{"muscle", mn[worst.muscle]}, {"coordinate", cn[worst.coordinate]},
-                                 {"between_deg", {sw.q[worst.sample] / kDeg, sw.q[worst.sample + 1] / kDeg}}};
+                                 {"between_deg", {sw.q[worst.sample] / kRadPerDeg, sw.q[worst.sample + 1] / kRadPerDeg}}};
   return out.dump(2) + "\n";
 }
 
@@ -172,8 +173,8 @@ nlohmann::json ContactCheck(const std::string& model, double tx_deg, double ty_d
   opt.muscles = false;
   const msk::Arm arm(msk::LoadModelSpec(model), opt);  // reads and checks the peg/hole/contact sections
   msk::ContactCheckOptions o;
-  o.theta_x = tx_deg * kDeg;
-  o.theta_y = ty_deg * kDeg;
+  o.theta_x = tx_deg * kRadPerDeg;
+  o.theta_y = ty_deg * kRadPerDeg;
   o.x = x_mm / 1000;
   o.y = y_mm / 1000;
   const msk::ContactCheckResult r = msk::RunContactCheck(arm.geometry(), arm.contact_parameters(), o);
@@ -196,8 +197,8 @@ nlohmann::json ContactCheck(const std::string& model, double tx_deg, double ty_d
                         {"wall_time_s", r.wall_time},
                         {"steps", r.steps}};
   out["analytic"] = {{"exists", r.analytic.exists},
-                     {"tilt_deg", r.analytic.tilt / kDeg},
-                     {"critical_tilt_deg", r.analytic.critical_tilt / kDeg},
+                     {"tilt_deg", r.analytic.tilt / kRadPerDeg},
+                     {"critical_tilt_deg", r.analytic.critical_tilt / kRadPerDeg},
                      {"x_mm", r.analytic.position.x() * 1000},
                      {"y_mm", r.analytic.position.y() * 1000},
                      {"z_mm", r.analytic.position.z() * 1000}};
@@ -290,9 +291,9 @@ nlohmann::json Simulate(const std::string& model, const SimulateArgs& a) {
           {"steps", sum.steps},
           {"touching_fraction", rec.rows() ? double(touching) / rec.rows() : 0.0},
           {"max_penetration_mm", std::max(settle.max_penetration, sum.max_penetration) * 1000},
-          {"final_q_deg", ToStd(arm.q(sum.final_state) / kDeg)},
+          {"final_q_deg", ToStd(arm.q(sum.final_state) / kRadPerDeg)},
           {"final_peg_position_mm", {p.x * 1000, p.y * 1000, p.z * 1000}},
-          {"final_peg_orientation_deg", {p.theta_x / kDeg, p.theta_y / kDeg, p.theta_z / kDeg}}};
+          {"final_peg_orientation_deg", {p.theta_x / kRadPerDeg, p.theta_y / kRadPerDeg, p.theta_z / kRadPerDeg}}};
   if (opt.integrator.method == msk::IntegratorOptions::Method::kEsdirk) out["esdirk_order"] = a.esdirk_order;
   return out;
 }

@@ -10,6 +10,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/experiment.h"
 #include "pipeline/core/provenance.h"
+#include "pipeline/core/units.h"
 #include "pipeline/io/artefact_writer.h"
 #include "pipeline/kinematics/arm_kinematics.h"
 #include "pipeline/model/arm.h"
@@ -108,10 +109,10 @@ std::string RunMovements(const MovementsRequest& r, Progress& progress) {
     if (margins[m.name].minCoeff(&worst) < 0)
       throw InputError(r.experiment, "/movements/" + m.name,
                        "the movement enters the " + arm->coordinate_names()[worst] + " limit spring by " +
-                           FormatNumber(-margins[m.name][worst] * 57.29577951308232) +
+                           FormatNumber(-margins[m.name][worst] * kDegPerRad) +
                            " deg; choose centre_deg and amplitude_deg so that it stays inside [" +
-                           FormatNumber(lower[worst] * 57.29577951308232) + ", " +
-                           FormatNumber(upper[worst] * 57.29577951308232) + "] deg");
+                           FormatNumber(lower[worst] * kDegPerRad) + ", " +
+                           FormatNumber(upper[worst] * kDegPerRad) + "] deg");
   }
 
   io::ArtefactWriter w("movements", r.out, prov);

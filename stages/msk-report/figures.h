@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/core/units.h"
 #include "stages/msk-report/gnuplot.h"
 #include "stages/msk-report/report_inputs.h"
 
 namespace msk::stage::report {
 
-constexpr double kDegPerRad = 57.29577951308232;
 constexpr double kMmPerM = 1000.0;
 
 struct Figure {

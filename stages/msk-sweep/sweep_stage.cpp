@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/io/artefact_writer.h"
 #include "runners/parallel_units.h"
 #include "stages/msk-sweep/sweep_records.h"
@@ -14,7 +15,6 @@
 namespace msk::stage {
 namespace {
 
-constexpr double kDeg = 57.29577951308232;
 
 nlohmann::json ShardJson(const runners::Shard& s) { return {{"index", s.index}, {"count", s.count}}; }
 
@@ -29,7 +29,7 @@ std::string Describe(const SweepPoint& p, const SweepPointResult& r) {
   char line[320];
   const double depth = r.trials.empty() ? std::nan("") : r.trials.back().insertion_depth * 1e3;
   std::snprintf(line, sizeof line, "point %d (%s, %s, tilt %.1f deg dir %.0f deg, lowest point %.1f %.1f mm, %zu dysfunctional): %s%s, depth %.1f mm",
-                p.index, ToString(p.part), p.feedback.c_str(), p.start.tilt * kDeg, p.start.direction * kDeg,
+                p.index, ToString(p.part), p.feedback.c_str(), p.start.tilt * kDegPerRad, p.start.direction * kDegPerRad,
                 p.start.lowest_point.x() * 1e3, p.start.lowest_point.y() * 1e3, p.dysfunctional.size(),
                 r.success() ? "inserted" : "not inserted", r.status == "completed" ? "" : (" [" + r.status + "]").c_str(), depth);
   return line;

@@ -15,6 +15,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/experiment.h"
 #include "pipeline/core/provenance.h"
+#include "pipeline/core/units.h"
 #include "pipeline/io/artefact_reader.h"
 #include "pipeline/io/artefact_writer.h"
 #include "pipeline/io/hdf5_store.h"
@@ -26,7 +27,6 @@
 namespace msk::stage {
 namespace {
 
-constexpr double kDeg = 57.29577951308232;
 
 struct Inputs {
   std::string synergies, activations;
@@ -102,9 +102,9 @@ nlohmann::json MetricsJson(const AssemblyTrialMetrics& m, const AssemblyTrialRes
           {"insertion_depth_mm", m.insertion_depth * 1e3},
           {"max_penetration_mm", m.max_penetration * 1e3},
           {"contact_force_peak_N", m.contact_force_peak},
-          {"mean_orientation_error_deg", m.mean_orientation_error * kDeg},
-          {"mean_orientation_error_settle_deg", m.mean_orientation_error_settle * kDeg},
-          {"mean_orientation_error_rotate_deg", m.mean_orientation_error_rotate * kDeg},
+          {"mean_orientation_error_deg", m.mean_orientation_error * kDegPerRad},
+          {"mean_orientation_error_settle_deg", m.mean_orientation_error_settle * kDegPerRad},
+          {"mean_orientation_error_rotate_deg", m.mean_orientation_error_rotate * kDegPerRad},
           {"stage_start_s", m.stage_start},
           {"touched_in_approach", m.touched},
           {"all_finite", m.all_finite},
@@ -294,7 +294,7 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
     previous = std::move(trial.window);
     char line[240];
     std::snprintf(line, sizeof line, "%s trial %d: error %.3f deg, depth %.1f mm%s, penetration %.4f mm, %.1f s wall%s",
-                  s.condition.name.c_str(), k, m.mean_orientation_error * kDeg, m.insertion_depth * 1e3,
+                  s.condition.name.c_str(), k, m.mean_orientation_error * kDegPerRad, m.insertion_depth * 1e3,
                   m.success ? " (inserted)" : "", m.max_penetration * 1e3, trial.summary.wall_time,
                   m.status == "completed" ? "" : (" [" + m.status + "]").c_str());
     progress.Note("msk-trials: " + std::string(line));
@@ -307,7 +307,7 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
   // after every trial had run.
   const auto error_rad = [](const nlohmann::json& m, const char* key) {
     const nlohmann::json& v = m.at(key);
-    return v.is_null() ? std::nan("") : v.get<double>() / kDeg;
+    return v.is_null() ? std::nan("") : v.get<double>() / kDegPerRad;
   };
   for (int k = 0; k < s.trials; ++k) {
     const nlohmann::json& m = metrics[static_cast<size_t>(k)];
@@ -327,7 +327,7 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
   w.Commit();
   char line[200];
   std::snprintf(line, sizeof line, "wrote %s: %d trials, last error %.3f deg, depth %.1f mm (%s)", r.out.c_str(), s.trials,
-                err[s.trials - 1] * kDeg, depth[s.trials - 1] * 1e3, success.back() ? "inserted" : "not inserted");
+                err[s.trials - 1] * kDegPerRad, depth[s.trials - 1] * 1e3, success.back() ? "inserted" : "not inserted");
   return line;
 }
 
