@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 
 namespace msk {
 namespace fs = std::filesystem;
@@ -40,16 +41,8 @@ void AtomicRename(const std::string& from, const std::string& to) {
   FsyncParentDirectory(to);
 }
 
-void EnsureParentDirectory(const std::string& path) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (parent.empty()) return;
-  std::error_code ec;
-  fs::create_directories(parent, ec);
-  if (ec) throw InputError(path, "", "cannot create output directory " + parent.string() + ": " + ec.message());
-}
-
 void WriteFileAtomically(const std::string& target, const std::function<void(const std::string&)>& write) {
-  EnsureParentDirectory(target);
+  RequireWritableOutput(target, "");
   const std::string tmp = TemporarySibling(target);
   try {
     write(tmp);

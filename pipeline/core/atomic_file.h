@@ -20,7 +20,8 @@ void FsyncParentDirectory(const std::string& path);
 void AtomicRename(const std::string& from, const std::string& to);
 
 // Calls write(tmp_path) to produce the content at a temporary sibling, then
-// fsyncs and renames it to `target`. On exception the temporary is removed.
+// fsyncs and renames it to `target`. On exception the temporary is removed. The
+// directory of `target` must exist and be writable (RequireWritableOutput, InputError).
 void WriteFileAtomically(const std::string& target, const std::function<void(const std::string&)>& write);
 
 // Writes `text` to `target` atomically.
@@ -37,8 +38,5 @@ void ReplaceDirectoryAtomically(const std::string& built, const std::string& tar
 
 // Removes stale "<target>.tmp.*" siblings (files or directories) left by killed writers.
 void RemoveStaleTemporaries(const std::string& target);
-
-// Creates the parent directory of `path` if needed.
-void EnsureParentDirectory(const std::string& path);
 
 }  // namespace msk

@@ -20,4 +20,11 @@ void RequireInput(bool ok, const std::string& field, const std::string& expected
 void RequireInputCount(bool ok, const std::string& field, const std::string& expected, long long value,
                        const std::string& file = "");
 
+// An output a stage is about to write (a file, or a directory such as msk-report's) can be
+// created: the directory it goes into exists, is a directory and accepts a new file (tried
+// with a probe file, since permission bits do not tell for root, /sys or a read-only mount).
+// Never creates a directory: a mistyped --out must not grow a tree. Otherwise an InputError
+// naming `path` and `field` (docs/design.md §5: exit 2, nothing written).
+void RequireWritableOutput(const std::string& path, const std::string& field = "--out");
+
 }  // namespace msk

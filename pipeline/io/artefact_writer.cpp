@@ -6,6 +6,7 @@
 
 #include "pipeline/core/atomic_file.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/require.h"
 #include "pipeline/io/artefact_validate.h"
 #include "pipeline/io/hdf5_store.h"
 
@@ -71,7 +72,7 @@ bool SameRun(const ArtefactTree& tree, const ArtefactSchema& schema, const Prove
 
 ArtefactWriter::ArtefactWriter(const std::string& kind, std::string path, Provenance provenance)
     : schema_(GetArtefactSchema(kind)), path_(std::move(path)), provenance_(std::move(provenance)) {
-  EnsureParentDirectory(path_);
+  RequireWritableOutput(path_);
   RemoveStaleTemporaries(path_);
   RemoveStaleTemporaries(partial_path());
 }

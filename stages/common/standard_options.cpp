@@ -2,6 +2,9 @@
 
 #include <thread>
 
+#include "pipeline/core/json_config.h"
+#include "pipeline/core/require.h"
+
 namespace msk::stage {
 
 ProgressMode StandardOptions::progress_mode() const {
@@ -16,15 +19,36 @@ int StandardOptions::resolved_threads() const {
   return hw ? static_cast<int>(hw) : 1;
 }
 
+CLI::Validator WritableOutput() {
+  return CLI::Validator(
+      [](std::string& path) {
+        RequireWritableOutput(path);
+        return std::string();
+      },
+      "PATH", "WritableOutput");
+}
+
+CLI::Validator ValidModelFile() {
+  return CLI::Validator(
+      [](std::string& path) {
+        LoadValidatedJson(path, "model");
+        return std::string();
+      },
+      "FILE", "ValidModelFile");
+}
+
 void AddStandardOptions(CLI::App& app, StandardOptions& o, unsigned which) {
   if (which & kModel)
-    app.add_option("--model", o.model, "model file (datasets/models/arm16.json)")->required()->check(CLI::ExistingFile);
+    app.add_option("--model", o.model, "model file (datasets/models/arm16.json)")
+        ->required()
+        ->check(CLI::ExistingFile)
+        ->check(ValidModelFile());
   if (which & kExperiment)
     app.add_option("--experiment", o.experiment, "experiment file (datasets/experiments/paper.json)")
         ->required()
         ->check(CLI::ExistingFile);
   if (which & kIn) app.add_option("--in", o.in, "input artefact(s)")->required()->check(CLI::ExistingFile);
-  if (which & kOut) app.add_option("--out", o.out, "output artefact")->required();
+  if (which & kOut) app.add_option("--out", o.out, "output artefact")->required()->check(WritableOutput());
   if (which & kThreads)
     app.add_option("--threads", o.threads, "worker threads (0 = all cores); results do not depend on it")
         ->check(CLI::Range(0, 1024));

@@ -45,8 +45,17 @@ enum StandardFlag : unsigned {
   kAll = 0xffffu,
 };
 
+// Checks of --out and --model that call the library's (their InputError reaches Main: exit 2,
+// "<tool>: error: <file>: <field>: ..."), so every stage refuses these before any work:
+//   WritableOutput  the directory --out goes into exists and accepts files (RequireWritableOutput)
+//   ValidModelFile  --model is a model file by schemas/model.schema.json: an unknown key is
+//                   refused also by the stages that only compare its sha256 with the artefacts'
+CLI::Validator WritableOutput();
+CLI::Validator ValidModelFile();
+
 // Adds the flags in `which`; --force, --print-config, --progress/--quiet are
-// always added. Files given to --model/--experiment/--in must exist.
+// always added. Files given to --model/--experiment/--in must exist;
+// --model is checked with ValidModelFile and --out with WritableOutput.
 void AddStandardOptions(CLI::App& app, StandardOptions& options, unsigned which);
 
 }  // namespace msk::stage

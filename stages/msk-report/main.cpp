@@ -17,10 +17,12 @@ int main(int argc, char** argv) {
         app.add_option("--experiment", o.experiment, "experiment file (datasets/experiments/paper.json)")
             ->required()
             ->check(CLI::ExistingFile);
-        app.add_option("--model", o.model, "model (optional: artefacts must have been made from it)")->check(CLI::ExistingFile);
+        app.add_option("--model", o.model, "model (optional: artefacts must have been made from it)")
+            ->check(CLI::ExistingFile)
+            ->check(msk::stage::ValidModelFile());
         app.add_option("--in", o.in, "artefacts: movements.h5, activations.h5, synergies.h5, trials/<condition>.h5 (any of them)")
             ->check(CLI::ExistingFile);
-        app.add_option("--out", o.out, "report directory (replaced atomically)")->required();
+        app.add_option("--out", o.out, "report directory (replaced atomically)")->required()->check(msk::stage::WritableOutput());
         app.add_option("--threads", o.threads, "gnuplot processes at once (0 = all cores)")->check(CLI::Range(0, 1024));
         app.add_flag("--force", o.force, "rebuild even if --out is up to date");
         app.add_flag("--print-config", o.print_config, "print the effective configuration as JSON and exit");

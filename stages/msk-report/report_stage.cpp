@@ -12,6 +12,7 @@
 #include "pipeline/core/experiment.h"
 #include "pipeline/core/json_config.h"
 #include "pipeline/core/provenance.h"
+#include "pipeline/core/require.h"
 #include "stages/msk-report/figures.h"
 #include "stages/msk-report/html.h"
 #include "stages/msk-report/page.h"
@@ -109,6 +110,7 @@ ReportResult RunReport(const ReportRequest& r, Progress& progress) {
   if (r.out.empty()) throw InputError("", "--out", "a report directory is required");
   const std::string out = fs::absolute(r.out).lexically_normal().string();
   CheckOutDirectory(out);
+  RequireWritableOutput(out);
 
   const ReportInputs in = LoadReportInputs({r.experiment, r.model, r.inputs});
   progress.Advance(1, "inputs");
@@ -122,8 +124,6 @@ ReportResult RunReport(const ReportRequest& r, Progress& progress) {
     return result;
   }
 
-  EnsureParentDirectory(out + "/index.html");
-  fs::create_directories(fs::path(out).parent_path());
   RemoveStaleTemporaries(out);
   ScopedDirectory build{TemporarySibling(out)}, work{out + ".tmp.work." + std::to_string(::getpid())};
   fs::create_directories(fs::path(build.path) / "figures");

@@ -20,10 +20,11 @@ int main(int argc, char** argv) {
       {"msk-synergies", "Muscle synergies by sparse non-negative matrix factorisation (Hoyer; docs/method.md §4)"},
       [&](CLI::App& app) {
         app.add_option("--model", o.model, "model (optional: activations.h5 must have been made from it)")
-            ->check(CLI::ExistingFile);
+            ->check(CLI::ExistingFile)
+            ->check(msk::stage::ValidModelFile());
         app.add_option("--experiment", o.experiment, "experiment (pipeline mode)")->check(CLI::ExistingFile);
         app.add_option("--in", o.in, "activations.h5 and movements.h5 (pipeline mode)")->check(CLI::ExistingFile);
-        app.add_option("--out", o.out, "output artefact")->required();
+        app.add_option("--out", o.out, "output artefact")->required()->check(msk::stage::WritableOutput());
         app.add_option("--threads", o.threads, "threads for the restarts (0 = all cores)")->check(CLI::Range(0, 1024));
         app.add_option("--seed", o.seed, "override the experiment's seed");
         app.add_flag("--force", o.force, "recompute even if --out is up to date");

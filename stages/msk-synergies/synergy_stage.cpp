@@ -110,6 +110,7 @@ std::string RunPipelineSynergies(const PipelineSynergyRequest& r, Progress& prog
   const Inputs in = SortInputs(r.inputs);
   const io::ArtefactReader activations(in.activations, "activations");
   const io::ArtefactReader movements(in.movements, "movements");
+  activations.RequireInput("movements", in.movements);  // the movements the activations were computed for
   if (!r.model.empty()) activations.RequireInput("model", r.model);
   const Provenance prov = MakeProvenance(r, in, options, e);
   if (!r.force && io::IsUpToDate(r.out, "synergies", prov)) return r.out + " is up to date (use --force to recompute)";

@@ -1,0 +1,83 @@
+// kill -9 at random points of msk-cmc and msk-trials, then a re-run: the run resumes from its
+// checkpoint and its artefact equals that of an uninterrupted run (h5diff from hdf5-tools,
+// and dataset by dataset). Each test kills the same output up to four times at random times
+// within the uninterrupted run's wall time, resuming each time, so a kill can land before the
+// first checkpoint, between checkpoints, during a checkpoint write or just before the rename.
+// The seed of the kill times is printed (MSK_KILL_SEED replays it).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "tests/common/ci_upstream.h"
+#include "tests/common/kill_at_random.h"
+#include "tests/common/run_tool.h"
+#include "tests/common/same_datasets.h"
+#include "tests/common/temp_dir.h"
+
+namespace msk {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ShellQuote;
+
+const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
+const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+
+class StageResume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir;
+    testing::RunUpstreamStages(kModel, kCi, dir_->path());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string File(const std::string& name) { return dir_->path() + "/" + name; }
+
+  // The command line of `stage` writing `out` (one thread: the slowest, so the most room).
+  static std::string Command(const std::string& stage, const std::string& out) {
+    std::string cmd = ShellQuote(std::string(MSK_BIN_DIR) + "/" + stage) + " --model " + ShellQuote(kModel) +
+                      " --experiment " + ShellQuote(kCi) + " --threads 1 --quiet";
+    if (stage == "msk-cmc") cmd += " --in " + ShellQuote(File("movements.h5"));
+    if (stage == "msk-trials")
+      cmd += " --condition high-precision --in " + ShellQuote(File("synergies.h5")) + " " +
+             ShellQuote(File("activations.h5"));
+    return cmd + " --out " + ShellQuote(out);
+  }
+
+  static void KillResumeCompare(const std::string& stage) {
+    const std::string fresh = File(stage + "_fresh.h5"), out = File(stage + "_killed.h5");
+    const double wall = testing::TimeCommand(Command(stage, fresh));
+    ASSERT_TRUE(fs::exists(fresh)) << stage << " did not finish uninterrupted";
+    const unsigned seed = testing::KillSeed();
+    std::cout << stage << ": uninterrupted run " << wall << " s; kill times from MSK_KILL_SEED=" << seed << "\n";
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> when(0.0, wall);
+    int interrupted = 0;
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      const double t = when(rng);
+      const bool killed = testing::RunAndKillAfter(Command(stage, out), t, File("pid"));
+      std::cout << "  kill at " << t << " s: " << (killed ? "interrupted" : "had finished") << "\n";
+      if (!killed) break;
+      ++interrupted;
+      EXPECT_FALSE(fs::exists(out)) << "a killed run must leave no artefact (kill at " << t << " s)";
+    }
+    ASSERT_GT(interrupted, 0) << "no kill interrupted a run: the test proved nothing (seed " << seed << ")";
+    ASSERT_EQ(std::system((Command(stage, out) + " 2>/dev/null").c_str()), 0) << stage << " did not resume";
+    EXPECT_FALSE(fs::exists(out + ".partial"));
+    // Attributes hold wall times (summary JSON) and the inputs' paths; the datasets must match.
+    EXPECT_EQ(testing::H5Diff(fresh, out), 0) << "h5diff " << fresh << " " << out << " (seed " << seed << ")";
+    testing::ExpectSameDatasets(fresh, out);
+  }
+  static testing::TempDir* dir_;
+};
+testing::TempDir* StageResume::dir_ = nullptr;
+
+TEST_F(StageResume, CmcKilledAtRandomPointsResumesToTheUninterruptedArtefact) { KillResumeCompare("msk-cmc"); }
+
+TEST_F(StageResume, TrialsKilledAtRandomPointsResumesToTheUninterruptedArtefact) { KillResumeCompare("msk-trials"); }
+
+}  // namespace
+}  // namespace msk
