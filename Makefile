@@ -65,17 +65,28 @@ test-unit test-integration test-regression: build
 $(BIN)/msk-%: | $(BUILD)/build.ninja
 	@cmake --build $(BUILD) --target msk-$* > /dev/null
 
-# Section stamps: the canonical JSON of the experiment sections a stage reads, recomputed
-# only when the experiment (or msk-inspect) is newer than the last check (.checked), and
-# rewritten only when its content changes, so a stage re-runs only when its sections did.
-$(OUT)/.config/%.checked: $(EXPERIMENT) $(BIN)/msk-inspect
+# Section stamps: out/.config/<stage>.json holds the canonical JSON of the experiment sections
+# the stage reads and is rewritten only when that content changes, so a stage re-runs only when
+# its sections did; <stage>.checked marks when it was last compared. The comparison runs while
+# make reads this file, for the stamps that exist, when the experiment (or msk-inspect) is newer
+# than their .checked: then `make -q` and `make -n`, which run no recipe, judge staleness exactly
+# as a real run does (a stamp with a rule of its own was always "to be remade" for them, since an
+# unchanged .json stays older than its .checked). A stamp that does not exist yet is made by the
+# rule below (by then msk-inspect is built).
+STAMP_FOR = $(BIN)/msk-inspect --stage-config msk-$(1) $(EXPERIMENT) > $(OUT)/.config/$(1).json.tmp \
+  && { cmp -s $(OUT)/.config/$(1).json.tmp $(OUT)/.config/$(1).json && rm -f $(OUT)/.config/$(1).json.tmp \
+       || mv $(OUT)/.config/$(1).json.tmp $(OUT)/.config/$(1).json; } && touch $(OUT)/.config/$(1).checked
+STAMPS_NOW := $(patsubst $(OUT)/.config/%.json,%,$(wildcard $(OUT)/.config/*.json))
+ifneq ($(and $(STAMPS_NOW),$(wildcard $(BIN)/msk-inspect),$(wildcard $(EXPERIMENT))),)
+STAMP_ERRORS := $(shell for s in $(STAMPS_NOW); do c=$(OUT)/.config/$$s.checked; \
+  if [ ! -e $$c ] || [ $(EXPERIMENT) -nt $$c ] || [ $(BIN)/msk-inspect -nt $$c ]; then \
+    $(call STAMP_FOR,$$s) || { rm -f $(OUT)/.config/$$s.json.tmp; echo $$s; }; fi; done)
+$(if $(STAMP_ERRORS),$(error msk-inspect could not read the sections of $(STAMP_ERRORS) in $(EXPERIMENT)))
+endif
+$(OUT)/.config/%.json: | $(BIN)/msk-inspect
 	@mkdir -p $(@D)
-	@$(BIN)/msk-inspect --stage-config msk-$* $(EXPERIMENT) > $(@:.checked=.json).tmp
-	@if cmp -s $(@:.checked=.json).tmp $(@:.checked=.json); then rm -f $(@:.checked=.json).tmp; \
-	 else mv $(@:.checked=.json).tmp $(@:.checked=.json); fi
-	@touch $@
-$(OUT)/.config/%.json: $(OUT)/.config/%.checked ;
-.PRECIOUS: $(OUT)/.config/%.checked $(OUT)/.config/%.json
+	@$(call STAMP_FOR,$*)
+.PRECIOUS: $(OUT)/.config/%.json
 
 $(OUT)/movements.h5: $(BIN)/msk-movements $(MODEL) $(OUT)/.config/movements.json
 	$(BIN)/msk-movements $(STAGE_ARGS) --out $@
