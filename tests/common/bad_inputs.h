@@ -13,9 +13,8 @@
 #include <random>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "pipeline/io/hdf5_store.h"
+#include "tests/common/edited_experiment.h"
 #include "tests/common/run_tool.h"
 
 namespace msk::testing {
@@ -77,24 +76,16 @@ inline std::function<void(io::ArtefactTree&)> DropLastColumn(const std::string& 
 }
 
 // A still-valid artefact whose content differs from the one the downstream artefact was made
-// from (one value nudged): "the input changed after the downstream artefact was made".
+// from (one value moved to the next double up): "the input changed after the downstream artefact was made".
 inline std::function<void(io::ArtefactTree&)> Nudge(const std::string& dataset) {
   return [dataset](io::ArtefactTree& t) {
     const io::Dataset* found = t.find(dataset);
     ASSERT_NE(found, nullptr) << dataset;
     io::Dataset d = *found;
-    d.f64[d.f64.size() / 2] *= 1.0 + 1e-6;
+    double& x = d.f64[d.f64.size() / 2];
+    x = std::nextafter(x, std::numeric_limits<double>::infinity());  // changes a 0 too (sparse W_C)
     t.put(dataset, d);
   };
-}
-
-// A copy of a JSON file with `edit` applied.
-inline std::string EditedJson(const std::string& valid, const std::string& out,
-                              const std::function<void(nlohmann::json&)>& edit) {
-  nlohmann::json j = nlohmann::json::parse(Slurp(valid));
-  edit(j);
-  std::ofstream(out) << j.dump(2);
-  return out;
 }
 
 }  // namespace msk::testing

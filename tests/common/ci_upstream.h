@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tests/common/run_tool.h"
+#include "tests/common/temp_dir.h"
 
 namespace msk::testing {
 
@@ -20,5 +21,30 @@ inline void RunUpstreamStages(const std::string& model, const std::string& exper
                                        d + "/movements.h5", "--out", d + "/synergies.h5", "--quiet"}, d);
   ASSERT_EQ(syn.exit_code, 0) << syn.err;
 }
+
+inline const std::string& CiModel() {
+  static const std::string path = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
+  return path;
+}
+inline const std::string& CiExperiment() {
+  static const std::string path = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+  return path;
+}
+
+// A suite whose tests share one run of the upstream stages on ci.json in a scratch folder
+// (once per test process: ctest runs each test in a process of its own).
+class CiUpstreamSuite : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    RunUpstreamStages(CiModel(), CiExperiment(), dir_->path());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string File(const std::string& name) { return dir_->path() + "/" + name; }
+  static inline TempDir* dir_ = nullptr;
+};
 
 }  // namespace msk::testing

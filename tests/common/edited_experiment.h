@@ -1,5 +1,5 @@
-// A copy of an experiment file with some keys edited, written into a test's scratch folder
-// (the bad-input tests of the stages).
+// A copy of a JSON file (an experiment, a model) with some keys edited, written into a test's
+// scratch folder (the bad-input tests of the stages, the make cache test).
 #pragma once
 
 #include <fstream>
@@ -12,13 +12,18 @@
 
 namespace msk::testing {
 
+// `valid` parsed, `edit` applied, written to `out` (which may be `valid` itself); returns `out`.
+inline std::string EditedJson(const std::string& valid, const std::string& out,
+                              const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json j = nlohmann::json::parse(Slurp(valid));
+  edit(j);
+  std::ofstream(out) << j.dump(2);
+  return out;
+}
+
 inline std::string EditedExperiment(const std::string& base, const std::string& dir, const std::string& name,
                                     const std::function<void(nlohmann::json&)>& edit) {
-  nlohmann::json e = nlohmann::json::parse(Slurp(base));
-  edit(e);
-  const std::string path = dir + "/" + name;
-  std::ofstream(path) << e.dump(2);
-  return path;
+  return EditedJson(base, dir + "/" + name, edit);
 }
 
 }  // namespace msk::testing

@@ -10,12 +10,12 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <fstream>
 #include <random>
 #include <string>
 #include <thread>
 
 #include "pipeline/io/hdf5_store.h"
+#include "tests/common/kill_at_checkpoint.h"
 
 namespace msk::testing {
 
@@ -24,25 +24,13 @@ inline unsigned KillSeed() {
   return std::random_device{}();
 }
 
-inline bool Alive(long pid) { return std::system(("kill -0 " + std::to_string(pid) + " 2>/dev/null").c_str()) == 0; }
-
 // Starts `command` (stdout/stderr discarded), waits `delay_s`, then kill -9. True when the
 // process was still running at the kill (false: it had already finished on its own).
 inline bool RunAndKillAfter(const std::string& command, double delay_s, const std::string& pid_file) {
-  std::remove(pid_file.c_str());
-  const std::string cmd = command + " >/dev/null 2>&1 & echo $! > '" + pid_file + "'";
-  if (std::system(cmd.c_str()) != 0) return false;
-  long pid = 0;
-  for (int i = 0; i < 200 && pid == 0; ++i) {
-    std::ifstream(pid_file) >> pid;
-    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (pid == 0) return false;
+  const BackgroundRun run = StartInBackground(command, pid_file);
+  if (run.pid == 0) return false;
   std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
-  const bool running = Alive(pid);
-  if (running) std::system(("kill -9 " + std::to_string(pid) + " 2>/dev/null").c_str());
-  while (Alive(pid)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  return running;
+  return KillAndWait(run);
 }
 
 // Wall time of a command [s].
@@ -57,7 +45,8 @@ inline double TimeCommand(const std::string& command) {
 // the run's wall times (summary JSON), its created_by and the inputs' paths.
 inline int H5Diff(const std::string& a, const std::string& b) {
   std::string cmd = "h5diff -q";
-  for (const auto& [path, group] : io::LoadHdf5(a).groups()) cmd += " --exclude-attribute '" + path + "'";
+  const io::ArtefactTree tree = io::LoadHdf5(a);  // (a range-for over a temporary's groups() dangles)
+  for (const auto& [path, group] : tree.groups()) cmd += " --exclude-attribute '" + path + "'";
   cmd += " '" + a + "' '" + b + "' >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;

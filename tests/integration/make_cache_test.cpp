@@ -7,6 +7,8 @@
 // (< 1 s) is a benchmark: bench/warm_demo.sh.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -14,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/common/bad_inputs.h"
+#include "tests/common/edited_experiment.h"
 #include "tests/common/run_tool.h"
 #include "tests/common/temp_dir.h"
 
@@ -31,7 +33,11 @@ class MakeCache : public ::testing::Test {
     experiment_ = dir_ / "experiment.json";
     fs::copy_file(kCi, experiment_);
     out_ = dir_ / "out";
-    for (const std::string& c : nlohmann::json::parse(testing::Slurp(kCi))["conditions"]) conditions_.push_back(c);
+    // (The parsed document must outlive the loop: a range-for over a member of a temporary
+    // dangles, and then no condition was read.)
+    const nlohmann::json ci = nlohmann::json::parse(testing::Slurp(kCi));
+    for (const auto& c : ci.at("conditions")) conditions_.push_back(c.get<std::string>());
+    ASSERT_FALSE(conditions_.empty());
   }
   // make with this OUT and EXPERIMENT and the test's own build directory; exit status.
   int Make(const std::string& flags, const std::vector<std::string>& goals) const {

@@ -1,5 +1,6 @@
-// The bad-input contract (docs/design.md §3, §5) for every stage, table-driven. From one valid
-// run of the ci pipeline, each case makes one bad input and runs one stage on it; every case
+// The bad-input contract (docs/design.md §3, §5) for every stage (msk-movements, msk-cmc,
+// msk-synergies, msk-trials, msk-report, msk-sweep), table-driven. From one valid run of the ci
+// pipeline (per test process; msk-sweep also needs the trials of high-precision), each case makes one bad input and runs one stage on it; every case
 // must end with exit 2, a message on stderr that names the problem (the file, the field or the
 // key), and neither the output nor its .partial. The cases, for every stage:
 //   the model or experiment file missing, random bytes, an unknown key, a value out of range;
@@ -26,8 +27,8 @@ namespace fs = std::filesystem;
 using testing::EditedArtefact;
 using testing::EditedJson;
 
-const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+const std::string& kModel = testing::CiModel();
+const std::string& kCi = testing::CiExperiment();
 
 // One bad invocation of a stage.
 struct Case {
@@ -38,17 +39,8 @@ struct Case {
   std::string expect;  // a substring of stderr that names the problem
 };
 
-class StageBadInput : public ::testing::Test {
+class StageBadInput : public testing::CiUpstreamSuite {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir;
-    testing::RunUpstreamStages(kModel, kCi, dir_->path());
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static std::string File(const std::string& name) { return dir_->path() + "/" + name; }
 
   // The artefact inputs of each stage, in command-line order, and the file each role is.
   static std::vector<std::string> Roles(const std::string& stage) {
@@ -56,6 +48,7 @@ class StageBadInput : public ::testing::Test {
     if (stage == "msk-synergies") return {"activations", "movements"};
     if (stage == "msk-trials") return {"synergies", "activations"};
     if (stage == "msk-report") return {"movements", "activations", "synergies"};
+    if (stage == "msk-sweep") return {"synergies", "trials"};  // trials: of high-precision (ci.json's /sweep)
     return {};
   }
   static std::string Valid(const std::string& role) { return File(role + ".h5"); }
@@ -64,7 +57,7 @@ class StageBadInput : public ::testing::Test {
   static std::string KeyMatrix(const std::string& role) {
     if (role == "movements") return "/movements/theta_x/q_d";
     if (role == "activations") return "/movements/theta_x/A";
-    return "/W_C";
+    return "/W_C";  // synergies.h5 and trials.h5 both hold it
   }
 
   static testing::ToolResult Run(const std::string& stage, const Case& c) {
@@ -128,6 +121,7 @@ class StageBadInput : public ::testing::Test {
         {"msk-synergies", {"movements", "/movements/theta_x/q_d"}},  // activations.h5 recorded it
         {"msk-trials", {"activations", "/movements/theta_x/A"}},     // synergies.h5 recorded it
         {"msk-report", {"activations", "/movements/theta_x/A"}},
+        {"msk-sweep", {"synergies", "/W_C"}},                        // trials.h5 recorded it
     };
     if (changed.count(stage)) {
       const auto& [role, dataset] = changed.at(stage);
@@ -153,6 +147,7 @@ class StageBadInput : public ::testing::Test {
   }
 
   static void Check(const std::string& stage, const std::vector<Case>& cases) {
+    ASSERT_FALSE(cases.empty());
     for (const Case& c : cases) {
       const auto r = Run(stage, c);
       EXPECT_EQ(r.exit_code, 2) << stage << ": " << c.what << ": " << r.err;
@@ -162,9 +157,7 @@ class StageBadInput : public ::testing::Test {
       EXPECT_FALSE(fs::exists(c.out + ".partial")) << stage << ": " << c.what;
     }
   }
-  static testing::TempDir* dir_;
 };
-testing::TempDir* StageBadInput::dir_ = nullptr;
 
 TEST_F(StageBadInput, Movements) {
   Check("msk-movements", Cases("msk-movements", "movements", [](nlohmann::json& j) {
@@ -190,6 +183,18 @@ TEST_F(StageBadInput, Trials) {
 
 TEST_F(StageBadInput, Report) {
   Check("msk-report", Cases("msk-report", "ilc", [](nlohmann::json& j) { j["ilc"]["trials"] = 0; }, "/ilc/trials"));
+}
+
+TEST_F(StageBadInput, Sweep) {
+  // The learned controller of ci.json's /sweep is high-precision's final trial.
+  const auto tr = testing::RunTool("msk-trials", {"--model", kModel, "--experiment", kCi, "--condition", "high-precision",
+                                                  "--in", File("synergies.h5"), File("activations.h5"), "--out",
+                                                  File("trials.h5"), "--threads", "2", "--quiet"},
+                                   dir_->path());
+  ASSERT_EQ(tr.exit_code, 0) << tr.err;
+  Check("msk-sweep", Cases("msk-sweep", "sweep", [](nlohmann::json& j) {
+          j["sweep"]["start_grid"]["lattice_step_mm"] = -1;
+        }, "/sweep/start_grid/lattice_step_mm"));
 }
 
 }  // namespace

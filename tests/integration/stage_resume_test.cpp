@@ -2,7 +2,8 @@
 // checkpoint and its artefact equals that of an uninterrupted run (h5diff from hdf5-tools,
 // and dataset by dataset). Each test kills the same output up to four times at random times
 // within the uninterrupted run's wall time, resuming each time, so a kill can land before the
-// first checkpoint, between checkpoints, during a checkpoint write or just before the rename.
+// first checkpoint, between checkpoints, during a checkpoint write or just before the rename;
+// at least one kill must have left a checkpoint to resume from.
 // The seed of the kill times is printed (MSK_KILL_SEED replays it).
 #include <gtest/gtest.h>
 
@@ -21,20 +22,11 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ShellQuote;
 
-const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+const std::string& kModel = testing::CiModel();
+const std::string& kCi = testing::CiExperiment();
 
-class StageResume : public ::testing::Test {
+class StageResume : public testing::CiUpstreamSuite {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir;
-    testing::RunUpstreamStages(kModel, kCi, dir_->path());
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static std::string File(const std::string& name) { return dir_->path() + "/" + name; }
 
   // The command line of `stage` writing `out` (one thread: the slowest, so the most room).
   static std::string Command(const std::string& stage, const std::string& out) {
@@ -55,25 +47,37 @@ class StageResume : public ::testing::Test {
     std::cout << stage << ": uninterrupted run " << wall << " s; kill times from MSK_KILL_SEED=" << seed << "\n";
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> when(0.0, wall);
-    int interrupted = 0;
-    for (int attempt = 0; attempt < 4; ++attempt) {
+    // Up to four kills, each resumed by the next run. A kill counts for the resume only if it left
+    // a checkpoint; a run that ends before any such kill proves nothing, so its artefact is
+    // removed and another time drawn (the fresh run's wall time is only an estimate of this one's).
+    int interrupted = 0, resumable = 0;
+    for (int draw = 0; draw < 8 && interrupted < 4; ++draw) {
       const double t = when(rng);
       const bool killed = testing::RunAndKillAfter(Command(stage, out), t, File("pid"));
-      std::cout << "  kill at " << t << " s: " << (killed ? "interrupted" : "had finished") << "\n";
-      if (!killed) break;
-      ++interrupted;
-      EXPECT_FALSE(fs::exists(out)) << "a killed run must leave no artefact (kill at " << t << " s)";
+      const bool checkpoint = fs::exists(out + ".partial");
+      std::cout << "  kill at " << t << " s: "
+                << (killed ? (checkpoint ? "interrupted after a checkpoint" : "interrupted before any checkpoint")
+                           : "had finished")
+                << "\n";
+      if (killed) {
+        ++interrupted;
+        resumable += checkpoint;
+        EXPECT_FALSE(fs::exists(out)) << "a killed run must leave no artefact (kill at " << t << " s)";
+        continue;
+      }
+      if (resumable > 0) break;  // finished by resuming: the artefact to compare
+      fs::remove(out);
+      interrupted = 0;
     }
-    ASSERT_GT(interrupted, 0) << "no kill interrupted a run: the test proved nothing (seed " << seed << ")";
+    ASSERT_GT(resumable, 0) << "no kill interrupted a run after a checkpoint: the test proved nothing (seed " << seed
+                            << ")";
     ASSERT_EQ(std::system((Command(stage, out) + " 2>/dev/null").c_str()), 0) << stage << " did not resume";
     EXPECT_FALSE(fs::exists(out + ".partial"));
     // Attributes hold wall times (summary JSON) and the inputs' paths; the datasets must match.
     EXPECT_EQ(testing::H5Diff(fresh, out), 0) << "h5diff " << fresh << " " << out << " (seed " << seed << ")";
     testing::ExpectSameDatasets(fresh, out);
   }
-  static testing::TempDir* dir_;
 };
-testing::TempDir* StageResume::dir_ = nullptr;
 
 TEST_F(StageResume, CmcKilledAtRandomPointsResumesToTheUninterruptedArtefact) { KillResumeCompare("msk-cmc"); }
 

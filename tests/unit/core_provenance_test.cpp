@@ -7,6 +7,7 @@
 #include "pipeline/core/atomic_file.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/provenance.h"
+#include "pipeline/core/require.h"
 #include "pipeline/core/sha256.h"
 #include "tests/common/temp_dir.h"
 
@@ -60,6 +61,22 @@ TEST(AtomicFile, FailedWriteLeavesTargetUntouchedAndNoTemporary) {
   size_t files = 0;
   for (auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
   EXPECT_EQ(files, 1u);
+}
+
+TEST(AtomicFile, AMissingOrUnwritableDirectoryIsAnInputErrorAndNothingIsCreated) {
+  testing::TempDir dir;
+  const std::string missing = dir / "no_such_dir/out.txt";
+  try {
+    WriteTextAtomically(missing, "x");
+    ADD_FAILURE() << "wrote into a missing directory";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir / "no_such_dir"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "no_such_dir"));
+  // /sys accepts no new file, even from root (a chmod 0555 directory does not stop root).
+  EXPECT_THROW(RequireWritableOutput("/sys/out.h5"), InputError);
+  EXPECT_NO_THROW(RequireWritableOutput(dir / "out.h5"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "the probe file is removed";
 }
 
 }  // namespace
