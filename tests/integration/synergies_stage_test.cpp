@@ -48,35 +48,40 @@ Eigen::MatrixXd PlantedW(int dof) {
 double Theta(int k) { return 0.17 * std::sin(2 * M_PI * k * kDt / (kSamples * kDt)); }
 
 void WriteInputs(const testing::TempDir& dir, const std::function<void(io::ArtefactWriter&)>& tamper = {}) {
+  const char* dofs[2] = {"theta_x", "theta_y"};
+  Eigen::VectorXd t(kSamples);
+  for (int k = 0; k < kSamples; ++k) t(k) = k * kDt;
   Provenance p;
   p.tool = "test";
   io::ArtefactWriter mv("movements", dir / "movements.h5", p);
   testing::FillArtefact(mv, kSamples);
+  for (int d = 0; d < 2; ++d) {
+    Eigen::MatrixXd pose = Eigen::MatrixXd::Zero(kSamples, 6);
+    for (int k = 0; k < kSamples; ++k) pose(k, 3 + d) = Theta(k);
+    mv.PutVector(std::string("/movements/") + dofs[d] + "/t", t);
+    mv.PutMatrix(std::string("/movements/") + dofs[d] + "/pose_target", pose);
+  }
+  mv.Commit();
+  // Like msk-cmc's, the activations record the movements they were computed for.
+  p.inputs = {DescribeInput("movements", dir / "movements.h5")};
   io::ArtefactWriter act("activations", dir / "activations.h5", p);
   testing::FillArtefact(act, kSamples);
   std::vector<std::string> names;
   for (int i = 0; i < 16; ++i) names.push_back("M" + std::to_string(i));
   act.PutStrings("/muscle_names", names);
-  const char* dofs[2] = {"theta_x", "theta_y"};
   for (int d = 0; d < 2; ++d) {
     const std::string g = std::string("/movements/") + dofs[d];
-    Eigen::VectorXd t(kSamples);
-    Eigen::MatrixXd pose = Eigen::MatrixXd::Zero(kSamples, 6), H(2, kSamples);
+    Eigen::MatrixXd H(2, kSamples);
     for (int k = 0; k < kSamples; ++k) {
-      t(k) = k * kDt;
-      pose(k, 3 + d) = Theta(k);
       const double acc = -std::sin(2 * M_PI * k / kSamples);  // sign of θ''
       H(0, k) = std::max(0.0, acc);
       H(1, k) = std::max(0.0, -acc);
     }
-    mv.PutVector(g + "/t", t);
-    mv.PutMatrix(g + "/pose_target", pose);
     act.PutVector(g + "/t", t);
     Eigen::MatrixXd A = (PlantedW(d) * H).array() * 0.5 + 0.01;
     act.PutMatrix(g + "/A", A);
   }
   if (tamper) tamper(act);
-  mv.Commit();
   act.Commit();
 }
 
