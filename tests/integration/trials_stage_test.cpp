@@ -128,7 +128,8 @@ TEST_F(TrialsStage, DysfunctionalMusclesStayAtTheirMinimumFromStageTwoOn) {
   for (const std::string& m : off) {
     const Eigen::Index i = std::find(names.begin(), names.end(), m) - names.begin();
     for (size_t k = 0; k < stage.size(); ++k) {
-      if (stage[k] >= 2) EXPECT_EQ(u(i, static_cast<Eigen::Index>(k)), 0.02) << m << " tick " << k;
+      if (stage[k] < 2) continue;
+      EXPECT_EQ(u(i, static_cast<Eigen::Index>(k)), 0.02) << m << " tick " << k;
     }
   }
 }
