@@ -5,8 +5,14 @@
 //   build/bench/synergy_nnmf_bench                      all benchmarks
 //   build/bench/synergy_nnmf_bench --write_matrices=DIR writes DIR/planted_16x10000.npy and
 //                                                       DIR/planted_16x100000.npy and exits
+//   build/bench/synergy_nnmf_bench --factorise=FILE.npy --rank=L [--tolerance=T] [--restarts=N]
+//                                  [--threads=N] [--reps=R]
+//                                                       one msk::Nnmf call (defaults of the CLI:
+//                                                       tolerance 1e-6, 1 restart, 1 thread),
+//                                                       prints JSON {time_s (min of R), vaf, ...}
 // bench/synergy_vs_sklearn.sh runs the unconstrained benchmarks and
-// scikit-learn on the same .npy files and prints the time ratios.
+// scikit-learn on the same .npy files and prints the time ratios;
+// bench/synergy_family.py (the benchmark family of docs/synergies.md §7) uses --factorise.
 //
 // Counters: vaf (uncentered VAF of the result), iterations (of the best
 // restart, on all columns), coarse_iterations (of its coarse start on every
@@ -15,7 +21,9 @@
 // restart and one thread unless the name says otherwise.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -70,6 +78,81 @@ bool WriteNpy(const std::string& path, const Eigen::MatrixXd& M) {
   return static_cast<bool>(out);
 }
 
+// Reads a float64 .npy (either order) into a column-major matrix; empty on failure.
+Eigen::MatrixXd ReadNpy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8];
+  if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) return {};
+  size_t header_length = 0;
+  if (magic[6] == 1) {
+    unsigned char le[2];
+    in.read(reinterpret_cast<char*>(le), 2);
+    header_length = le[0] | (le[1] << 8);
+  } else {
+    unsigned char le[4];
+    in.read(reinterpret_cast<char*>(le), 4);
+    header_length = le[0] | (le[1] << 8) | (le[2] << 16) | (static_cast<size_t>(le[3]) << 24);
+  }
+  std::string header(header_length, ' ');
+  in.read(&header[0], static_cast<std::streamsize>(header_length));
+  if (header.find("'<f8'") == std::string::npos) return {};
+  const bool fortran = header.find("'fortran_order': True") != std::string::npos;
+  const size_t open = header.find('(', header.find("'shape'"));
+  long rows = 0, cols = 0;
+  if (open == std::string::npos || std::sscanf(header.c_str() + open, "(%ld, %ld)", &rows, &cols) != 2) return {};
+  Eigen::MatrixXd M(rows, cols);
+  if (fortran) {
+    in.read(reinterpret_cast<char*>(M.data()), static_cast<std::streamsize>(sizeof(double) * M.size()));
+  } else {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> R(rows, cols);
+    in.read(reinterpret_cast<char*>(R.data()), static_cast<std::streamsize>(sizeof(double) * R.size()));
+    M = R;
+  }
+  if (!in) return {};
+  return M;
+}
+
+// --factorise mode: times msk::Nnmf on one matrix, as msk-synergies --in-matrix would run it.
+int Factorise(int argc, char** argv) {
+  std::string path;
+  msk::NnmfOptions o;
+  o.restarts = 1;
+  o.threads = 1;
+  int reps = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* key) -> const char* {
+      const size_t k = std::strlen(key);
+      return a.compare(0, k, key) == 0 ? argv[i] + k : nullptr;
+    };
+    if (const char* v = value("--factorise=")) path = v;
+    else if (const char* v = value("--rank=")) o.rank = std::atoi(v);
+    else if (const char* v = value("--tolerance=")) o.tolerance = std::atof(v);
+    else if (const char* v = value("--restarts=")) o.restarts = std::atoi(v);
+    else if (const char* v = value("--threads=")) o.threads = std::atoi(v);
+    else if (const char* v = value("--seed=")) o.seed = std::strtoull(v, nullptr, 10);
+    else if (const char* v = value("--reps=")) reps = std::atoi(v);
+    else { std::fprintf(stderr, "unknown argument %s\n", argv[i]); return 2; }
+  }
+  const Eigen::MatrixXd A = ReadNpy(path);
+  if (A.size() == 0) { std::fprintf(stderr, "cannot read %s (float64 .npy)\n", path.c_str()); return 2; }
+  double best = 1e300;
+  msk::NnmfResult r;
+  for (int k = 0; k < reps; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r = msk::Nnmf(A, o);
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, t);
+  }
+  std::printf("{\"matrix\": \"%s\", \"rank\": %d, \"time_s\": %.6f, \"vaf\": %.12f, \"objective\": %.12e, "
+              "\"iterations\": %d, \"coarse_iterations\": %d, \"gram_iterations\": %d, \"gram_passes\": %.2f, "
+              "\"best_restart\": %d, \"algorithm\": \"%s\", \"converged\": %s}\n",
+              path.c_str(), o.rank, best, r.vaf, r.objective, r.iterations, r.coarse_iterations, r.gram_iterations,
+              r.gram_passes, r.best_restart,
+              r.algorithm.c_str(), r.outcome.converged() ? "true" : "false");
+  return 0;
+}
+
 msk::NnmfOptions BaseOptions() {
   msk::NnmfOptions o;
   o.rank = kRank;
@@ -90,6 +173,7 @@ void Run(benchmark::State& state, const msk::NnmfOptions& o) {
   state.counters["vaf"] = r.vaf;
   state.counters["iterations"] = r.iterations;
   state.counters["coarse_iterations"] = r.coarse_iterations;
+  state.counters["gram_iterations"] = r.gram_iterations;
   state.counters["true_vaf"] = p.true_vaf;
 }
 
@@ -165,6 +249,7 @@ BENCHMARK(BM_ProjectSparse);
 int main(int argc, char** argv) {
   const char* flag = "--write_matrices=";
   for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--factorise=", 12) == 0) return Factorise(argc, argv);
     if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0) {
       const std::string dir = argv[i] + std::strlen(flag);
       for (int cols : {10000, 100000}) {

@@ -98,6 +98,8 @@ NnmfResult Nnmf(const Eigen::MatrixXd& A, const NnmfOptions& options) {
   result.objective_history = std::move(best.history);
   result.iterations = best.iterations;
   result.coarse_iterations = best.coarse_iterations;
+  result.gram_iterations = best.gram_iterations;
+  result.gram_passes = best.gram_passes;
   result.best_restart = best_index;
   result.rejected_updates = best.rejected_updates;
   result.rejected_extrapolations = best.rejected_extrapolations;

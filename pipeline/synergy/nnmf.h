@@ -107,6 +107,9 @@ struct NnmfOptions {
   // Unconstrained HALS with n ≥ 8000 columns: start from the solution of the
   // same problem on every 8th column (recursively), see docs/synergies.md.
   bool coarse_start = true;
+  // Unconstrained HALS: refine the start on the 16×16 Gram matrix A·Aᵀ while at
+  // most 5 % of the columns have an active constraint (docs/synergies.md §3.2).
+  bool gram_start = true;
   // Unconstrained HALS: extrapolate W and the start of H between passes
   // (Ang & Gillis 2019); safeguarded, so f still never increases. Ignored by
   // the multiplicative rule (clipped extrapolation creates zeros it cannot leave).
@@ -133,6 +136,8 @@ struct NnmfResult {
   std::vector<double> objective_history;  // f after iterations 1..iterations (best restart)
   int iterations = 0;                     // of the best restart (on all of A)
   int coarse_iterations = 0;              // iterations of its coarse start (coarse_start)
+  int gram_iterations = 0;                // inner iterations of its Gram start(s) (gram_start)
+  double gram_passes = 0.0;               // their cost in passes over A
   int best_restart = 0;
   std::vector<NnmfRestart> restarts;      // every restart
   int rejected_updates = 0;               // updates rejected because f would have increased

@@ -6,6 +6,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +42,21 @@ constexpr double kBetaInitial = 0.5;
 constexpr double kBetaGrow = 1.1;      // γ: β ← min(β̄, γβ) after a success
 constexpr double kBetaCapGrow = 1.05;  // γ̄: β̄ ← min(1, γ̄β̄) after a success
 constexpr double kBetaShrink = 1.5;    // η: β̄ ← β, β ← β/η after a failure
+// Gram start (see Run::GramStart): used while at most this fraction of the
+// columns has an entry of its least-squares h_j = G⁻¹Wᵀa_j below 0; at most
+// kGramRounds re-partitions; the inner iterations (each costing |K| columns,
+// not n) stop at a relative decrease of kGramTolerance over kGramWindow
+// iterations, or after kGramMaxInner, or once they have cost kGramPassBudget
+// passes over A.
+// (Set on the collinear matrices of bench/synergy_family.py: 5000 inner
+// iterations per round instead of 1000 cost 2x the time for a relative
+// objective change below 1e-7; the tolerance hardly ever binds first.)
+constexpr double kGramMaxConstrained = 0.05;
+constexpr int kGramRounds = 4;
+constexpr double kGramTolerance = 1e-9;
+constexpr int kGramWindow = 10;
+constexpr int kGramMaxInner = 1000;
+constexpr double kGramPassBudget = 20.0;
 
 enum class HKernel { kMultiplicative, kHals };
 
@@ -306,8 +323,9 @@ class Run {
     }
     scale_ = VectorXd::Ones(l_);
     ones_ = VectorXd::Ones(l_);
+    const bool gram = GramStart();
     if (kernel_ == HKernel::kHals) {
-      if (coarse || !svd_start) Ht_.setZero();
+      if (!gram && (coarse || !svd_start)) Ht_.setZero();
       HPass(A_, W_, scale_, Ht_, Extrapolation{}, HKernel::kHals, kStartSweeps, &Htbuf_, &st_);
       Ht_.swap(Htbuf_);
     } else {
@@ -349,7 +367,124 @@ class Run {
     RunOutput c = Run(Ac, a2c, oc, seed, svd_start).Solve();
     W_ = c.W;
     out_.coarse_iterations = c.iterations + c.coarse_iterations;
+    out_.gram_iterations += c.gram_iterations;
+    out_.gram_passes += c.gram_passes / static_cast<double>(kCoarseStride);
     out_.coarse_columns = nc;
+    return true;
+  }
+
+  // Gram start of the unconstrained HALS solver (docs/synergies.md §3.2).
+  // With m ≪ n, a column j whose least-squares coefficients u_j = G⁻¹Wᵀa_j
+  // (G = WᵀW) are all ≥ 0 has them as its exact H column, and the columns of
+  // such a set F enter every statistic only through C_F = Σ_{j∈F} a_j a_jᵀ
+  // (m×m): A_F H_Fᵀ = C_F W G⁻¹, H_F H_Fᵀ = G⁻¹WᵀC_F W G⁻¹ and
+  // ‖A_F − W H_F‖² = tr C_F − tr(G⁻¹WᵀC_F W). So, with F fixed and only the
+  // other columns K held explicitly (HALS on them), one alternating iteration
+  // costs O(m²l + |K|ml) instead of O(nml). One pass over A finds K for the
+  // current W; the relaxed problem (H_F free) is solved on (C_F, A_K) by
+  // exact H_F + HALS on H_K and W; a new pass checks that no column of F got a
+  // negative coefficient (then the relaxed optimum is feasible: H = max(0, U)
+  // is exact on F) or re-partitions. Used only while |K| ≤ 5 % of n
+  // (all-positive, collinear data, where plain HALS crawls along a flat
+  // valley for hundreds of passes); otherwise it stops after the first pass
+  // and the start is unchanged. Sets W_ (and Ht_ to max(0, U)) and returns
+  // whether it did; the solver proper then runs from there to the usual
+  // criterion, so the result is a converged HALS result as without it.
+  bool GramStart() {
+    if (sparse_ || kernel_ != HKernel::kHals || !o_.gram_start) return false;
+    MatrixXd W = W_, U(n_, l_), C, Ak;
+    std::vector<Index> constrained, previous;
+    double passes = 0.0;
+    bool changed = false;
+    for (int round = 0;; ++round) {
+      const MatrixXd G = W.transpose() * W;
+      const Eigen::LLT<MatrixXd> llt(G);
+      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) break;
+      const MatrixXd Ginv = llt.solve(MatrixXd::Identity(l_, l_));
+      // One pass: U = AᵀW G⁻¹ and the columns with a negative entry.
+      constexpr Index kBlock = 256;
+      // The first pass stops as soon as too many columns are constrained (the usual
+      // case for data with zeros: then it costs a fraction of a pass and the start
+      // is unchanged). Later passes run to the end: U must describe W_ on return.
+      constrained.clear();
+      const size_t limit = round == 0 ? static_cast<size_t>(kGramMaxConstrained * static_cast<double>(n_))
+                                      : static_cast<size_t>(n_);
+      Index seen = 0;
+      for (Index j0 = 0; j0 < n_ && constrained.size() <= limit; j0 += kBlock) {
+        const Index b = std::min(kBlock, n_ - j0);
+        auto Ub = U.middleRows(j0, b);
+        Ub.noalias() = A_.middleCols(j0, b).transpose() * W;
+        Ub = Ub * Ginv;
+        for (Index j = 0; j < b; ++j)
+          if (Ub.row(j).minCoeff() < 0.0) constrained.push_back(j0 + j);
+        seen += b;
+      }
+      passes += static_cast<double>(seen) / static_cast<double>(n_);
+      if (seen < n_) break;  // round 0 only: too many constraints, start unchanged
+      if (round > 0) {
+        W_ = W;  // the relaxed optimum of the previous round
+        changed = true;
+        // Feasible: no column of F turned negative (K only shrank).
+        if (std::includes(previous.begin(), previous.end(), constrained.begin(), constrained.end())) break;
+      }
+      if (round == kGramRounds) break;
+      if (static_cast<double>(constrained.size()) > kGramMaxConstrained * static_cast<double>(n_)) break;
+      if (C.size() == 0) {
+        C = MatrixXd::Zero(m_, m_);
+        for (Index j0 = 0; j0 < n_; j0 += kBlock) {
+          const Index b = std::min(kBlock, n_ - j0);
+          C.noalias() += A_.middleCols(j0, b) * A_.middleCols(j0, b).transpose();
+        }
+        passes += 1.0;
+      }
+      const Index k = static_cast<Index>(constrained.size());
+      Ak.resize(m_, k);
+      MatrixXd HtK(k, l_), HtKbuf;
+      for (Index c = 0; c < k; ++c) {
+        Ak.col(c) = A_.col(constrained[c]);
+        HtK.row(c) = U.row(constrained[c]).cwiseMax(0.0);
+      }
+      const MatrixXd CF = C - Ak * Ak.transpose();
+      const double trCF = CF.trace(), ak2 = Ak.squaredNorm();
+      const VectorXd unit = VectorXd::Ones(l_);
+      const int max_inner = static_cast<int>(std::min<double>(
+          kGramMaxInner, std::max(50.0, kGramPassBudget * static_cast<double>(n_) / std::max<double>(1.0, k))));
+      std::vector<double> history;
+      Stats sk;
+      for (int it = 0; it < max_inner; ++it) {
+        const MatrixXd Gi = W.transpose() * W;
+        const Eigen::LLT<MatrixXd> f(Gi);
+        if (f.info() != Eigen::Success || !(f.rcond() > 1e-12)) break;
+        const MatrixXd Gin = f.solve(MatrixXd::Identity(l_, l_));
+        const MatrixXd P = CF * W;                 // C_F W
+        const MatrixXd WtP = W.transpose() * P;    // WᵀC_F W
+        HPass(Ak, W, unit, HtK, Extrapolation{}, HKernel::kHals, h_sweeps_, &HtKbuf, &sk);
+        HtK.swap(HtKbuf);
+        const double fk = ak2 - 2.0 * W.cwiseProduct(sk.AHt).sum() + Gi.cwiseProduct(sk.HHt).sum();
+        const double ff = trCF - Gin.cwiseProduct(WtP).sum();  // tr(G⁻¹WᵀC_F W), both symmetric
+        history.push_back(fk + ff);
+        const size_t h = history.size();
+        if (h > static_cast<size_t>(kGramWindow) &&
+            history[h - 1 - kGramWindow] - history[h - 1] <= kGramTolerance * history[h - 1 - kGramWindow])
+          break;
+        Stats s{sk.AHt + P * Gin, sk.HHt + Gin * WtP * Gin};
+        HalsW(s, o_.hals_w_sweeps, &W);
+        // Unit columns of W, rows of H_K inversely (H_F follows W by itself).
+        for (Index c = 0; c < l_; ++c) {
+          const double norm = W.col(c).norm();
+          if (norm > 0.0) {
+            W.col(c) /= norm;
+            HtK.col(c) *= norm;
+          }
+        }
+        passes += static_cast<double>(k) / static_cast<double>(n_);
+      }
+      out_.gram_iterations += static_cast<int>(history.size());
+      previous = constrained;
+    }
+    out_.gram_passes += passes;
+    if (!changed) return false;
+    Ht_ = U.cwiseMax(0.0);
     return true;
   }
 

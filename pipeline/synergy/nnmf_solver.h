@@ -23,6 +23,8 @@ struct RunOutput {
   int iterations = 0;
   int coarse_iterations = 0;       // iterations of the coarse start(s), all levels
   Eigen::Index coarse_columns = 0; // columns of the first coarse level (0: none)
+  int gram_iterations = 0;         // inner iterations of the Gram start(s), all levels
+  double gram_passes = 0.0;        // their cost in passes over A (coarse levels scaled down)
   int rejected_updates = 0;
   int rejected_extrapolations = 0;
   Outcome outcome;

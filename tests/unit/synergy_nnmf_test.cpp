@@ -145,6 +145,67 @@ TEST(Nnmf, CoarseStartOnManyColumns) {
   EXPECT_EQ(Nnmf(p.A, o).W, r.W);
 }
 
+// U(0,1)^{16×4}·U(0,1)^{4×n} + 1 % noise: all factors positive, W's columns nearly
+// collinear (issue 15), where plain HALS needs hundreds of passes.
+Eigen::MatrixXd Collinear(int cols, uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd W(16, 4), H(4, cols);
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 16; ++i) W(i, k) = rng.Uniform();
+  for (int j = 0; j < cols; ++j)
+    for (int k = 0; k < 4; ++k) H(k, j) = rng.Uniform();
+  Eigen::MatrixXd A = W * H;
+  const double sigma = 0.01 * std::sqrt(A.squaredNorm() / static_cast<double>(A.size()));
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < 16; ++i) A(i, j) = std::max(0.0, A(i, j) + sigma * rng.Normal());
+  return A;
+}
+
+TEST(Nnmf, GramStartOnCollinearDataReachesTheSameOptimumInFewerPasses) {
+  const Eigen::MatrixXd A = Collinear(3000, 4242);
+  NnmfOptions o;
+  o.rank = 4;
+  o.restarts = 2;
+  const NnmfResult r = Nnmf(A, o);
+  EXPECT_TRUE(r.outcome.converged()) << r.outcome.message;
+  EXPECT_GT(r.gram_iterations, 0);
+  ExpectNonIncreasing(r);
+  ExpectConsistent(A, r);
+  o.gram_start = false;
+  const NnmfResult plain = Nnmf(A, o);
+  EXPECT_EQ(plain.gram_iterations, 0);
+  EXPECT_TRUE(plain.outcome.converged()) << plain.outcome.message;
+  // Same optimum to the convergence tolerance (1e-6 relative decrease over the window;
+  // the two runs stop at different points of a flat valley), reached in fewer passes.
+  EXPECT_NEAR(r.objective, plain.objective, 1e-4 * plain.objective);
+  EXPECT_LT(r.iterations + r.gram_passes, plain.iterations);
+}
+
+TEST(Nnmf, EightRestartsWithGramAndCoarseStartAreBitIdenticalAtOneAndTwoThreads) {
+  // The CLI default (8 restarts, all cores) on data where the Gram start and the coarse
+  // start both run: the chosen restart and every number must not depend on the threads.
+  const Eigen::MatrixXd A = Collinear(9000, 4343);
+  NnmfOptions o;
+  o.rank = 4;
+  o.restarts = 8;
+  o.tolerance = 1e-4;
+  o.threads = 1;
+  const NnmfResult a = Nnmf(A, o);
+  EXPECT_GT(a.gram_iterations, 0);
+  EXPECT_GT(a.coarse_iterations, 0);
+  o.threads = 2;
+  const NnmfResult b = Nnmf(A, o);
+  EXPECT_EQ(a.best_restart, b.best_restart);
+  EXPECT_EQ(a.W, b.W);
+  EXPECT_EQ(a.H, b.H);
+  EXPECT_EQ(a.objective_history, b.objective_history);
+  ASSERT_EQ(a.restarts.size(), b.restarts.size());
+  for (size_t i = 0; i < a.restarts.size(); ++i) {
+    EXPECT_EQ(a.restarts[i].objective, b.restarts[i].objective) << "restart " << i;
+    EXPECT_EQ(a.restarts[i].iterations, b.restarts[i].iterations) << "restart " << i;
+  }
+}
+
 TEST(Nnmf, ObjectiveNeverIncreasesForEveryAlgorithm) {
   const PlantedNnmf p = Planted(600, 3, 0.4, 0.1, 404);
   struct Variant {
