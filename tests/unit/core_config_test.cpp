@@ -105,6 +105,23 @@ const BadCase kBad[] = {
 INSTANTIATE_TEST_SUITE_P(Cases, ExperimentRejects, ::testing::ValuesIn(kBad),
                          [](const auto& info) { return info.param.name; });
 
+// The robustness-by-ILC variant (docs/sweep.md §5) is paper.json but for its name, its
+// description and its /sweep: every stage upstream of msk-sweep reads the same sections.
+TEST(Experiment, TheRobustnessIlcVariantIsPaperJsonButForItsSweep) {
+  const Experiment paper = LoadExperiment(kPaper);
+  const Experiment v = LoadExperiment(std::string(MSK_SOURCE_DIR) + "/datasets/experiments/paper-robustness-ilc.json");
+  nlohmann::json a = paper.json, b = v.json;
+  for (const char* key : {"name", "description", "sweep"}) {
+    a.erase(key);
+    b.erase(key);
+  }
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(v.json["sweep"]["robustness"]["controller"]["kind"], "ilc");
+  EXPECT_EQ(v.json["sweep"]["robustness"]["controller"]["ilc_trials"], 8);
+  EXPECT_EQ(v.json["sweep"]["robustness"]["dysfunctional_counts"], paper.json["sweep"]["robustness"]["dysfunctional_counts"]);
+  EXPECT_EQ(v.json["sweep"]["robustness"]["sets_per_count"], paper.json["sweep"]["robustness"]["sets_per_count"]);
+}
+
 TEST(JsonConfig, MissingAndMalformedFiles) {
   testing::TempDir dir;
   try {
