@@ -255,12 +255,13 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
     const double cond = sv[1] > 0 ? sv[0] / sv[1] : std::numeric_limits<double>::infinity();
     w.PutMatrix("/sensitivity/S", S);
     w.PutScalar("/sensitivity/condition_number", std::isfinite(cond) ? cond : 1e300);
+    const Vector5d q_settle = arm->q(approach.final_state);  // one object: begin and end below must be of the same
     w.PutJsonAttribute("/sensitivity", "summary",
                        {{"step", dh},
                         {"horizon_s", horizon},
                         {"t_s", approach.t_settle},
                         {"touched", approach.touched},
-                        {"q_rad", std::vector<double>(arm->q(approach.final_state).data(), arm->q(approach.final_state).data() + 5)},
+                        {"q_rad", std::vector<double>(q_settle.data(), q_settle.data() + q_settle.size())},
                         {"singular_values", {sv[0], sv[1]}},
                         {"excitation_law", ToString(o.law)}});
     w.Checkpoint("/sensitivity");
