@@ -74,6 +74,10 @@ TEST_F(TrialsStage, WritesAValidArtefactWithEveryTrialAndItsMetrics) {
   const Eigen::Matrix2d S = t.Matrix("/sensitivity/S");
   EXPECT_TRUE(S.allFinite());
   EXPECT_GT(t.Scalar("/sensitivity/condition_number"), 1.0 - 1e-12);
+  // The posture it was measured at: five finite angles (it once held eleven, read past a temporary).
+  const nlohmann::json q_rad = t.JsonAttribute("/sensitivity", "summary").at("q_rad");
+  ASSERT_EQ(q_rad.size(), 5u) << q_rad.dump();
+  for (const auto& q : q_rad) EXPECT_TRUE(q.is_number() && std::isfinite(q.get<double>())) << q_rad.dump();
   const Eigen::VectorXd curve = t.Vector("/learning_curve/mean_orientation_error");
   ASSERT_EQ(curve.size(), trials);
   for (int k = 1; k <= trials; ++k) {
