@@ -4,9 +4,8 @@
 #include "pipeline/synergy/sparseness.h"
 #include "pipeline/synergy/vaf.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -373,6 +372,15 @@ class Run {
     return true;
   }
 
+  // G⁻¹ of a Gram matrix G = WᵀW by Cholesky; false when G is not safely positive
+  // definite (rcond ≤ 1e-12).
+  bool InverseGram(const MatrixXd& G, MatrixXd* inverse) const {
+    const Eigen::LLT<MatrixXd> llt(G);
+    if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) return false;
+    *inverse = llt.solve(MatrixXd::Identity(l_, l_));
+    return true;
+  }
+
   // Gram start of the unconstrained HALS solver (docs/synergies.md §3.2).
   // With m ≪ n, a column j whose least-squares coefficients u_j = G⁻¹Wᵀa_j
   // (G = WᵀW) are all ≥ 0 has them as its exact H column, and the columns of
@@ -397,10 +405,8 @@ class Run {
     double passes = 0.0;
     bool changed = false;
     for (int round = 0;; ++round) {
-      const MatrixXd G = W.transpose() * W;
-      const Eigen::LLT<MatrixXd> llt(G);
-      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) break;
-      const MatrixXd Ginv = llt.solve(MatrixXd::Identity(l_, l_));
+      MatrixXd Ginv;
+      if (!InverseGram(W.transpose() * W, &Ginv)) break;
       // One pass: U = AᵀW G⁻¹ and the columns with a negative entry.
       constexpr Index kBlock = 256;
       // The first pass stops as soon as too many columns are constrained (the usual
@@ -453,9 +459,8 @@ class Run {
       Stats sk;
       for (int it = 0; it < max_inner; ++it) {
         const MatrixXd Gi = W.transpose() * W;
-        const Eigen::LLT<MatrixXd> f(Gi);
-        if (f.info() != Eigen::Success || !(f.rcond() > 1e-12)) break;
-        const MatrixXd Gin = f.solve(MatrixXd::Identity(l_, l_));
+        MatrixXd Gin;
+        if (!InverseGram(Gi, &Gin)) break;
         const MatrixXd P = CF * W;                 // C_F W
         const MatrixXd WtP = W.transpose() * P;    // WᵀC_F W
         HPass(Ak, W, unit, HtK, Extrapolation{}, HKernel::kHals, h_sweeps_, &HtKbuf, &sk);
