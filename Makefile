@@ -166,8 +166,9 @@ _no_stages:
 # ---------------------------------------------------------------- stored reference datasets
 # datasets/reference/ci/: each stage's input and expected output on the ci experiment, for
 # tests/regression/reference_datasets_test.cpp. Regenerate only for a deliberate, explained
-# change of results (datasets/reference/README.md). Paths are relative to the repository, so
-# the artefacts' provenance does not name this machine. `make reference-trials` redoes only
+# change of results (datasets/reference/README.md). The stages record their inputs' absolute
+# paths in provenance (informational: checks and comparisons use sha256 and datasets, so a
+# clone elsewhere passes). `make reference-trials` redoes only
 # the trials and the report summary (for gain changes: the stages before them are untouched).
 REF        := datasets/reference/ci
 REF_EXP    := datasets/experiments/ci.json
