@@ -10,6 +10,7 @@
 #include "pipeline/io/artefact_reader.h"
 #include "pipeline/io/hdf5_store.h"
 #include "pipeline/model/arm.h"
+#include "pipeline/model/task_contact.h"
 #include "pipeline/sim/assembly_options.h"
 
 namespace msk::stage {
@@ -55,7 +56,7 @@ SweepSetup MakeSweepSetup(const SweepRequest& r, bool read_inputs) {
   SweepContext& c = s.context;
   c.experiment = LoadExperiment(r.experiment);
   if (r.seed) c.experiment.seed = *r.seed;
-  c.model = LoadModelSpec(r.model);
+  c.model = WithExperimentTask(LoadModelSpec(r.model), c.experiment);  // task_contact.h
   const Arm arm(c.model);
   s.peg_radius = arm.geometry().peg_radius;
   s.hole_radius = arm.geometry().hole_radius;

@@ -20,6 +20,7 @@
 #include "pipeline/io/artefact_writer.h"
 #include "pipeline/io/hdf5_store.h"
 #include "pipeline/model/arm.h"
+#include "pipeline/model/task_contact.h"
 #include "pipeline/sim/assembly_options.h"
 #include "pipeline/sim/assembly_trial.h"
 #include "pipeline/sim/trial_metrics.h"
@@ -172,7 +173,8 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
   io::RequireSameExperimentSections(activations, r.experiment);
   io::RequireSameExperimentSections(synergies, r.experiment);
 
-  const std::unique_ptr<Arm> arm = Arm::Load(r.model);
+  // The experiment's task (friction; its clearance checked) on the model's contact (task_contact.h).
+  const std::unique_ptr<Arm> arm = std::make_unique<Arm>(WithExperimentTask(LoadModelSpec(r.model), s.experiment));
   const std::vector<std::string> muscles = arm->muscle_names();
   if (synergies.Strings("/muscle_names") != muscles)
     throw InputError(in.synergies, "/muscle_names", "the synergies' muscles differ from the model's");

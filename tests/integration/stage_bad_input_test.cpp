@@ -129,6 +129,10 @@ class StageBadInput : public testing::CiUpstreamSuite {
           {{role, EditedArtefact(Valid(role), d + "/" + role + "_changed.h5", testing::Nudge(dataset))}},
           role + "_changed.h5");
     }
+    if (stage == "msk-trials")  // the peg and hole are the model's (pipeline/model/task_contact.h)
+      add("task clearance other than the model's geometry", kModel,
+          EditedJson(kCi, d + "/clearance.json", [](nlohmann::json& j) { j["task"]["clearance_mm"] = 0.2; }), {},
+          "/task/clearance_mm");
     if (stage == "msk-cmc")  // movements.h5 recorded the model it was made from
       add("model changed after the movements were made",
           EditedJson(kModel, d + "/model_changed.json", [](nlohmann::json& j) { j["description"] = "changed"; }), kCi,
