@@ -31,6 +31,18 @@ endforeach()
 set(CMAKE_CXX_FLAGS_DEBUG "-O0 -g" CACHE STRING "" FORCE)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Link with gold (it comes with binutils) when the toolchain can: about half of ld.bfd's CPU
+# per executable here, and the build links ~75 (docs/benchmarks.md §6). The linker does not
+# change the compiled code. -DMSK_LINKER=bfd|lld|gold|default chooses.
+set(MSK_LINKER gold CACHE STRING "Linker for -fuse-ld= (default: the compiler's)")
+if(NOT MSK_LINKER STREQUAL "default")
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=${MSK_LINKER} MSK_HAVE_LD_${MSK_LINKER})
+  if(MSK_HAVE_LD_${MSK_LINKER})
+    add_link_options(-fuse-ld=${MSK_LINKER})
+  endif()
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
