@@ -3,6 +3,8 @@
 #include "pipeline/control/posture_hold.h"
 
 #include <cmath>
+
+#include <Eigen/LU>
 #include <limits>
 
 #include "pipeline/control/arm_plant.h"
@@ -63,6 +65,11 @@ Eigen::VectorXd PostureHold::Solve(const Vector5d& q, const Vector5d& qdot, cons
 
 Eigen::VectorXd PostureHold::Solve(const Vector5d& q, const Vector5d& qdot, const Vector5d& q_ref,
                                    const Eigen::VectorXd& warm, double press_force) {
+  return Solve(q, qdot, q_ref, warm, press_force, Eigen::VectorXd());
+}
+
+Eigen::VectorXd PostureHold::Solve(const Vector5d& q, const Vector5d& qdot, const Vector5d& q_ref,
+                                   const Eigen::VectorXd& warm, double press_force, const Eigen::VectorXd& command) {
   if (!(press_force >= 0) || !std::isfinite(press_force))
     throw InputError("", "press_force", "expected a force >= 0 N, got " + FormatNumber(press_force));
   Impl& m = *impl_;
@@ -80,8 +87,23 @@ Eigen::VectorXd PostureHold::Solve(const Vector5d& q, const Vector5d& qdot, cons
     const Eigen::Matrix<double, 6, 5> J = m.arm.PegPoseJacobian(m.state);
     StaticOptimizationProblem p;
     p.qddot_target = -options_.stiffness * (q - q_ref) - options_.damping * qdot;
-    p.qddot_passive = lin.qddot_passive + lin.qddot_per_reserve * (J.topRows<3>().transpose() *
-                                                                   Eigen::Vector3d(0, 0, press_force));
+    // The force the hold leaves to the environment at the bottom-face centre: the press, and
+    // with Pivot::kPegTip also the horizontal part of the command's tip wrench, which the
+    // hold's muscles then cancel: the command turns the peg about its tip instead of pushing
+    // the tip sideways (into the bore wall, in the three-point state of docs/method.md §2).
+    // Only the horizontal part: cancelling the vertical one too lifted the peg off the hole
+    // whenever the quantised feedback made the command jump (docs/trials.md §5.2).
+    Eigen::Vector3d f_tip(0, 0, press_force);
+    if (options_.pivot == PostureHoldOptions::Pivot::kPegTip && command.size() == nm) {
+      // τ = M q̈_command with M = B_r⁻¹; the tip wrench (f, m) with J₅ᵀ (f, m) = τ.
+      const Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> Br(lin.qddot_per_reserve);
+      const Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> J5t(J.topRows<5>().transpose());
+      if (Br.isInvertible() && J5t.isInvertible()) {
+        const Vector5d tau = Br.solve(lin.qddot_per_force * lin.force_slope.cwiseProduct(command));
+        f_tip.head<2>() += J5t.solve(tau).head<2>();
+      }
+    }
+    p.qddot_passive = lin.qddot_passive + lin.qddot_per_reserve * (J.topRows<3>().transpose() * f_tip);
     p.qddot_per_force = lin.qddot_per_force;
     p.qddot_per_reserve = lin.qddot_per_reserve;
     p.force_offset = lin.force_offset;

@@ -39,6 +39,12 @@ struct PostureHoldOptions {
   double excitation_max = 1.0;          // u_U
   double reserve_optimal_torque = 0.05; // T_o [N m]
   int iterations = 1;                   // fiber-equilibrium ↔ optimisation passes per Solve
+  // Where the orientation command turns the peg (docs/trials.md §2): kWrist = the command's
+  // muscles act alone (their tendon forces turn the hand about the wrist, and the peg's
+  // bottom-face centre is pushed sideways with it); kPegTip = the hold also cancels the
+  // horizontal force that the command exerts at the bottom-face centre, so the command turns
+  // the peg about its tip — the remote-centre compliance of assembly robots (Whitney).
+  enum class Pivot { kWrist, kPegTip } pivot = Pivot::kWrist;
   void validate() const;                // InputError naming the field
 };
 
@@ -56,6 +62,13 @@ class PostureHold {
   // The same with another press force F_p [N] than the options' (the ARIE stages press differently).
   Eigen::VectorXd Solve(const Vector5d& q, const Vector5d& qdot, const Vector5d& q_ref, const Eigen::VectorXd& warm,
                         double press_force);
+  // The same with the orientation command's excitation increment du [n_muscles] (the
+  // controller adds it to u0). With Pivot::kPegTip the hold's arm also carries the horizontal
+  // part of the command's tip force, f_xy = [J₅⁻ᵀ M B_m (F_slope ⊙ du)]_{x,y}, next to the
+  // press (J₅ = ∂(x, y, z, θx, θy)/∂q of the bottom-face centre, M = B_r⁻¹), so the real arm
+  // applies −f_xy there and u0 + du exerts no horizontal force at the tip; kWrist ignores du.
+  Eigen::VectorXd Solve(const Vector5d& q, const Vector5d& qdot, const Vector5d& q_ref, const Eigen::VectorXd& warm,
+                        double press_force, const Eigen::VectorXd& command);
   // Reserve torques of the last Solve [N m]: what the muscles could not deliver.
   const Vector5d& residual_torque() const { return residual_; }
   const PostureHoldOptions& options() const { return options_; }

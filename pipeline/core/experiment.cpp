@@ -112,6 +112,7 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.trial_controller.posture_stiffness = tc.at("posture_stiffness_per_s2");
   e.trial_controller.posture_damping = tc.at("posture_damping_per_s");
   e.trial_controller.insert_excitation = tc.at("insert_excitation");
+  if (tc.contains("orientation_pivot")) e.trial_controller.orientation_pivot = tc.at("orientation_pivot");
   e.trial_controller.approach_timeout = tc.at("approach_timeout_s");
   e.trial_controller.sensitivity_step = tc.at("/sensitivity/step"_json_pointer);
   e.trial_controller.sensitivity_horizon = tc.at("/sensitivity/horizon_s"_json_pointer);

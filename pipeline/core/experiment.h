@@ -74,6 +74,7 @@ struct TrialControllerConfig {
   double posture_stiffness = 0;            // 1/s²
   double posture_damping = 0;              // 1/s
   std::string insert_excitation = "tonic"; // tonic | u_L
+  std::string orientation_pivot = "wrist"; // wrist | peg-tip (optional key; absent = wrist)
   double approach_timeout = 0;             // s
   double sensitivity_step = 0;             // intensity
   double sensitivity_horizon = 0;          // s

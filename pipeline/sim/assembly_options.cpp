@@ -31,6 +31,7 @@ AssemblyControllerOptions AssemblyOptionsFrom(const Experiment& e, const Conditi
   o.press_insert = e.trial_controller.press_insert;
   o.hold.stiffness = e.trial_controller.posture_stiffness;
   o.hold.damping = e.trial_controller.posture_damping;
+  o.hold.pivot = ParseOrientationPivot(e.trial_controller.orientation_pivot);
   o.hold.reserve_optimal_torque = e.cmc.reserve_optimal_torque;
   return o;
 }
@@ -56,6 +57,7 @@ nlohmann::json AssemblyOptionsJson(const AssemblyControllerOptions& o) {
           {"press_N", {{"settle", o.hold.press_force}, {"rotate", o.press_rotate}, {"insert", o.press_insert}}},
           {"posture_stiffness_per_s2", o.hold.stiffness},
           {"posture_damping_per_s", o.hold.damping},
+          {"orientation_pivot", ToString(o.hold.pivot)},
           {"hold_reserve_optimal_torque_Nm", o.hold.reserve_optimal_torque},
           {"integrator", {{"accuracy", o.integrator.accuracy}}}};
 }

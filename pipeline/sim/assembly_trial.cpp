@@ -32,6 +32,14 @@ InsertExcitation ParseInsertExcitation(const std::string& name) {
   throw InputError("", "insert_excitation", "expected tonic or u_L, got \"" + name + "\"");
 }
 
+PostureHoldOptions::Pivot ParseOrientationPivot(const std::string& name) {
+  if (name == "wrist") return PostureHoldOptions::Pivot::kWrist;
+  if (name == "peg-tip") return PostureHoldOptions::Pivot::kPegTip;
+  throw InputError("", "orientation_pivot", "expected wrist or peg-tip, got \"" + name + "\"");
+}
+
+const char* ToString(PostureHoldOptions::Pivot p) { return p == PostureHoldOptions::Pivot::kWrist ? "wrist" : "peg-tip"; }
+
 const char* ToString(InsertExcitation e) { return e == InsertExcitation::kTonic ? "tonic" : "u_L"; }
 
 void AssemblyControllerOptions::validate(int num_muscles) const {
@@ -81,6 +89,13 @@ PostureHoldOptions HoldOptions(const AssemblyControllerOptions& o) {
   return h;
 }
 
+Eigen::VectorXd Clamp(const AssemblyControllerOptions& o, Eigen::VectorXd u) {
+  u = u.cwiseMax(o.u_L).cwiseMin(o.u_U);
+  for (Eigen::Index i = 0; i < u.size(); ++i)
+    if (IsDysfunctional(o, static_cast<int>(i))) u[i] = o.u_L;
+  return u;
+}
+
 // The tonic part of stages 2–4, tick by tick.
 class TonicPart {
  public:
@@ -94,14 +109,20 @@ class TonicPart {
   // posture at the start of the current stage (stage 2 moves the peg ~40 mm into the bowl:
   // holding on to the stage-2 start would pull it back out in stage 3); in stage 4 only its
   // damping acts (the peg must go down the bore).
-  const Eigen::VectorXd& At(const ControlInput& in, ArieStage stage) {
+  // h: the orientation command of this tick (n_ch; the hold may compensate its side effects).
+  const Eigen::VectorXd& At(const ControlInput& in, ArieStage stage, const Eigen::VectorXd& h) {
     const bool insert = stage == ArieStage::kInsert;
     if (stage != stage_) {
       stage_ = stage;
       q_ref_ = in.q;
     }
     const double press = insert ? o_.press_insert : stage == ArieStage::kRotate ? o_.press_rotate : o_.hold.press_force;
-    if (hold_) u0_ = hold_->Solve(in.q, in.qdot, insert ? in.q : q_ref_, u0_, press);
+    if (hold_) {
+      // The command's excitation increment on top of the previous tick's u0, clamped as the
+      // controller will clamp it.
+      const Eigen::VectorXd du = Clamp(o_, u0_ + o_.W * h) - u0_.cwiseMax(o_.u_L).cwiseMin(o_.u_U);
+      u0_ = hold_->Solve(in.q, in.qdot, insert ? in.q : q_ref_, u0_, press, du);
+    }
     return u0_;
   }
 
@@ -112,13 +133,6 @@ class TonicPart {
   ArieStage stage_ = ArieStage::kSettle;
   std::unique_ptr<PostureHold> hold_;
 };
-
-Eigen::VectorXd Clamp(const AssemblyControllerOptions& o, Eigen::VectorXd u) {
-  u = u.cwiseMax(o.u_L).cwiseMin(o.u_U);
-  for (Eigen::Index i = 0; i < u.size(); ++i)
-    if (IsDysfunctional(o, static_cast<int>(i))) u[i] = o.u_L;
-  return u;
-}
 
 }  // namespace
 
@@ -214,11 +228,12 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
         w.edot.row(j) = row.edot.transpose();
       }
     }
-    const Eigen::VectorXd& u0 = tonic.At(in, stage);
+    const Eigen::VectorXd h = row.h_fb + row.h_ff;
+    const Eigen::VectorXd& u0 = tonic.At(in, stage, h);
     if (stage == ArieStage::kInsert && o.insert_excitation == InsertExcitation::kMinimum)
       out.excitations = Eigen::VectorXd::Constant(nm, o.u_L);
     else
-      out.excitations = Clamp(o, u0 + o.W * (row.h_fb + row.h_ff));  // Eq. 26, 30
+      out.excitations = Clamp(o, u0 + o.W * h);  // Eq. 26, 30
     log.push_back(std::move(row));
     if (in.max_penetration > o.max_penetration) out.stop = true;
   };
@@ -293,7 +308,7 @@ Eigen::Vector2d ProbeOrientation(const Arm& arm, const ApproachResult& approach,
   TonicPart tonic(arm, o, u0_tonic, arm.q(approach.final_state));
   const Eigen::VectorXd h = o.G * v;
   const Controller hold_command = [&](const ControlInput& in, ControlOutput& out) {
-    out.excitations = Clamp(o, tonic.At(in, ArieStage::kSettle) + o.W * h);
+    out.excitations = Clamp(o, tonic.At(in, ArieStage::kSettle, h) + o.W * h);
   };
   const TrialSummary s = RunTrial(arm, approach.final_state, TrialOptionsFor(o, horizon), hold_command, nullptr);
   if (s.status == TrialSummary::Status::kIntegratorFailed) throw NumericalError("sensitivity probe: " + s.message);

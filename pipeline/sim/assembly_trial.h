@@ -42,6 +42,8 @@ const char* ToString(ExcitationLaw law);
 enum class InsertExcitation { kTonic, kMinimum };
 InsertExcitation ParseInsertExcitation(const std::string& name);  // tonic | u_L
 const char* ToString(InsertExcitation e);
+PostureHoldOptions::Pivot ParseOrientationPivot(const std::string& name);  // wrist | peg-tip
+const char* ToString(PostureHoldOptions::Pivot p);
 
 struct AssemblyControllerOptions {
   double control_period = 0.01;           // T [s]

@@ -133,6 +133,10 @@ class StageBadInput : public testing::CiUpstreamSuite {
       add("task clearance other than the model's geometry", kModel,
           EditedJson(kCi, d + "/clearance.json", [](nlohmann::json& j) { j["task"]["clearance_mm"] = 0.2; }), {},
           "/task/clearance_mm");
+    if (stage == "msk-trials")
+      add("unknown orientation pivot", kModel,
+          EditedJson(kCi, d + "/pivot.json", [](nlohmann::json& j) { j["trial_controller"]["orientation_pivot"] = "elbow"; }),
+          {}, "orientation_pivot");
     if (stage == "msk-cmc")  // movements.h5 recorded the model it was made from
       add("model changed after the movements were made",
           EditedJson(kModel, d + "/model_changed.json", [](nlohmann::json& j) { j["description"] = "changed"; }), kCi,
