@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/core/units.h"
 #include "pipeline/io/artefact_reader.h"
 #include "tests/common/ci_upstream.h"
 #include "tests/common/edited_experiment.h"
@@ -103,12 +104,21 @@ TEST_F(SweepStage, WritesEveryPointAndTheShippedStartReproducesTheTrialsFinalTri
   }
   // The learned controller from the shipped start is msk-trials' final trial, replayed: the
   // approach re-solved by the sweep (IK, CMC) is the shipped one, bit for bit.
+  // Compared with the final trial's metrics in their own units, each sweep value converted by
+  // the product msk-trials used to make them: /learning_curve is rebuilt from those mm and deg
+  // (a resumed run has only them), and mm -> m is not exact in the last bit.
   const io::ArtefactReader t(File("high-precision.h5"), "trials");
   const Eigen::Index last = t.Vector("/learning_curve/insertion_depth").size() - 1;
-  EXPECT_EQ(s.Vector("/points/000000/insertion_depth")[0], t.Vector("/learning_curve/insertion_depth")[last]);
-  EXPECT_EQ(s.Vector("/points/000000/orientation_error")[0], t.Vector("/learning_curve/mean_orientation_error")[last]);
-  EXPECT_EQ(s.Vector("/points/000000/max_penetration")[0], t.Vector("/learning_curve/max_penetration")[last]);
+  const std::vector<std::string> trials = t.Instances("/trials");
+  const nlohmann::json m = t.JsonAttribute("/trials/" + trials.back(), "metrics");
+  EXPECT_EQ(s.Vector("/points/000000/insertion_depth")[0] * 1e3, m.at("insertion_depth_mm").get<double>());
+  EXPECT_EQ(s.Vector("/points/000000/orientation_error")[0] * kDegPerRad,
+            m.at("mean_orientation_error_deg").get<double>());
+  EXPECT_EQ(s.Vector("/points/000000/max_penetration")[0] * 1e3, m.at("max_penetration_mm").get<double>());
   EXPECT_EQ(s.Ints("/points/000000/success")[0], t.Ints("/learning_curve/success")[last]);
+  // The final pose itself, bit for bit.
+  const Eigen::MatrixXd pose = t.Matrix("/trials/" + trials.back() + "/pose");
+  EXPECT_EQ(Eigen::VectorXd(s.Vector("/points/000000/final_pose")), Eigen::VectorXd(pose.row(pose.rows() - 1).transpose()));
   EXPECT_EQ(s.Vector("/points/000000/start_q"), t.Vector("/initial_q"));
 
   // The report's sweep section: one map (one feedback kind, tilt and direction), the
