@@ -53,11 +53,16 @@ class StageResume : public testing::CiUpstreamSuite {
     int interrupted = 0, resumable = 0;
     for (int draw = 0; draw < 8 && interrupted < 4; ++draw) {
       const double t = when(rng);
-      const bool killed = testing::RunAndKillAfter(Command(stage, out), t, File("pid"));
+      bool killed = testing::RunAndKillAfter(Command(stage, out), t, File("pid"));
       const bool checkpoint = fs::exists(out + ".partial");
+      // A kill that lands after the artefact's atomic rename (the process still exiting) finds a
+      // whole artefact and no checkpoint: the run had finished, and the comparison below checks
+      // that the artefact is whole. Any other kill must leave no artefact.
+      const bool committed = killed && !checkpoint && fs::exists(out);
+      if (committed) killed = false;
       std::cout << "  kill at " << t << " s: "
                 << (killed ? (checkpoint ? "interrupted after a checkpoint" : "interrupted before any checkpoint")
-                           : "had finished")
+                           : committed ? "had committed its artefact (killed while exiting)" : "had finished")
                 << "\n";
       if (killed) {
         ++interrupted;
