@@ -2,9 +2,9 @@
 
 #include "pipeline/control/posture_hold.h"
 
-#include <cmath>
-
 #include <Eigen/LU>
+
+#include <cmath>
 #include <limits>
 
 #include "pipeline/control/arm_plant.h"

@@ -118,9 +118,11 @@ class TonicPart {
     }
     const double press = insert ? o_.press_insert : stage == ArieStage::kRotate ? o_.press_rotate : o_.hold.press_force;
     if (hold_) {
-      // The command's excitation increment on top of the previous tick's u0, clamped as the
-      // controller will clamp it.
-      const Eigen::VectorXd du = Clamp(o_, u0_ + o_.W * h) - u0_.cwiseMax(o_.u_L).cwiseMin(o_.u_U);
+      // Only the peg-tip pivot uses the command: its excitation increment on top of the
+      // previous tick's u0, clamped as the controller will clamp it.
+      Eigen::VectorXd du;
+      if (o_.hold.pivot == PostureHoldOptions::Pivot::kPegTip)
+        du = Clamp(o_, u0_ + o_.W * h) - u0_.cwiseMax(o_.u_L).cwiseMin(o_.u_U);
       u0_ = hold_->Solve(in.q, in.qdot, insert ? in.q : q_ref_, u0_, press, du);
     }
     return u0_;
