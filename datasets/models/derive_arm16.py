@@ -19,7 +19,7 @@ What it does:
   * converts CoordinateLimitForce units (deg, N*m/deg) to SI;
   * rewrites muscle paths: MovingPathPoints frozen at pro_sup = 0,
     ConditionalPathPoints handled per docs/model.md, ellipsoids -> cylinders or
-    spheres, tori -> via points at the torus centre, at most one wrap per
+    spheres, tori -> rings (a tendon through a hole), at most one wrap per
     segment, each cylinder with a fixed winding sense chosen at a reference
     pose from the source's quadrant;
   * places the peg in the hand and the hole in the world so that a chosen
@@ -75,9 +75,13 @@ WRAP_ASSIGNMENT = {
     "FCU": [(0, "Elbow_PT_ECRL")],
     "PL": [(0, "Elbow_PT_ECRL"), (1, "PL")],
 }
-# Tori become via points at their centre, inserted before the given source
-# point name.
-TORUS_VIA = {"ECRL": ("ECRL", "ECRL-P4"), "ECRB": ("ECRB", "ECRB-P4"), "ECU": ("ECU", "ECU-P6"),
+# Tori (the wrist's retinacula) are rings on the segment that ends at the given
+# source point: the tendon runs through the hole, radius outer - inner, and
+# bends over its rim only where its straight line would pass outside
+# (muscle_path.h WrapRing; docs/model.md §4). They were via points at the
+# torus centre, which held ECRL's and ECU's tendons at the centre of an 8 and
+# a 3 mm hole (flexion moment arms 40-50 % above the source, issue 11).
+TORUS_RING = {"ECRL": ("ECRL", "ECRL-P4"), "ECRB": ("ECRB", "ECRB-P4"), "ECU": ("ECU", "ECU-P6"),
              "FCR": ("FCR", "FCR-P3"), "FCU": ("FCU", "FCU-P4")}
 # Ellipsoid -> cylinder when longest/middle semi-axis >= this, else sphere.
 ELONGATION_FOR_CYLINDER = 1.3
@@ -457,7 +461,8 @@ def derive(ref_path):
 
     # ------------------------------------------------------------ wrap surfaces
     wraps_src = {w["name"]: w for w in ref["wrap_objects"]}
-    used = sorted({name for lst in WRAP_ASSIGNMENT.values() for _, name in lst})
+    used = sorted({name for lst in WRAP_ASSIGNMENT.values() for _, name in lst} |
+                  {tor for tor, _ in TORUS_RING.values()})
     surfaces = {}
     for name in used:
         w = wraps_src[name]
@@ -466,6 +471,8 @@ def derive(ref_path):
             kind, R, radius = "cylinder", R_src, w["radius"]
         elif w["type"] == "WrapEllipsoid":
             kind, R, radius = ellipsoid_to_primitive(w)
+        elif w["type"] == "WrapTorus":
+            kind, R, radius = "torus", R_src, w["outer_radius"]
         else:
             raise ValueError(name + ": unexpected wrap type " + w["type"])
         surfaces[name] = {"kind": kind, "body": w["body"], "origin": w["translation"], "rotation": R,
@@ -473,6 +480,8 @@ def derive(ref_path):
                           "quad_dir": quadrant_direction(w["quadrant"], R_src)}
         if kind == "ellipsoid":
             surfaces[name]["semi_axes"] = list(w["dimensions"])
+        if kind == "torus":
+            surfaces[name]["tube_radius"] = w["inner_radius"]
 
     # ------------------------------------------------------------ muscles
     muscles_src = {m["name"]: m for m in ref["muscles"]}
@@ -480,11 +489,10 @@ def derive(ref_path):
     for mname in MUSCLE_ORDER:
         m = muscles_src[mname]
         pts = []
+        ring_wraps = []
         for p in m["path_points"]:
-            if mname in TORUS_VIA and p["name"] == TORUS_VIA[mname][1]:
-                tor = wraps_src[TORUS_VIA[mname][0]]
-                pts.append({"name": mname + "-torus-" + tor["name"], "body": tor["body"],
-                            "location": tor["translation"]})
+            if mname in TORUS_RING and p["name"] == TORUS_RING[mname][1]:
+                ring_wraps.append((len(pts) - 1, TORUS_RING[mname][0]))
             if p["type"] == "ConditionalPathPoint" and mname == "BRA":
                 continue  # replaced by the Elbow_BIC_BRD cylinder
             if p["type"] == "MovingPathPoint":
@@ -494,7 +502,7 @@ def derive(ref_path):
                 continue
             pts.append({"name": p["name"], "body": p["body"], "location": p["location"]})
         wraps = []
-        for seg, sname in WRAP_ASSIGNMENT[mname]:
+        for seg, sname in sorted(WRAP_ASSIGNMENT[mname] + ring_wraps):
             s = surfaces[sname]
             assert 0 <= seg < len(pts) - 1, (mname, seg)
             entry = {"segment": seg, "surface": sname}
@@ -523,6 +531,8 @@ def derive(ref_path):
     for n in used:
         entry = {"name": n, "type": surfaces[n]["kind"], "body": surfaces[n]["body"], "origin": surfaces[n]["origin"],
                  "rotation": surfaces[n]["rotation"], "radius": surfaces[n]["radius"]}
+        if "tube_radius" in surfaces[n]:
+            entry["tube_radius"] = surfaces[n]["tube_radius"]
         if "semi_axes" in surfaces[n]:
             entry["semi_axes"] = surfaces[n]["semi_axes"]
             # The side rule of the geodesic wrap (wrap_ellipsoid.h): the source quadrant, in
@@ -574,7 +584,7 @@ def derive(ref_path):
         "proximal_row is a massless frame of the coupled wrist mobilizer (2 dof)",
         "MovingPathPoints frozen at pro_sup = 0",
         "BRA ConditionalPathPoints replaced by the Elbow_BIC_BRD cylinder; PT-P4 kept unconditionally",
-        "ellipsoids -> cylinders (elongated) or spheres, except Elbow_PT_ECRL (geodesic ellipsoid wrap); tori -> via points at the torus centre",
+        "ellipsoids -> cylinders (elongated) or spheres, except Elbow_PT_ECRL (geodesic ellipsoid wrap); tori -> rings (the tendon passes through the hole, radius outer - inner, and bends over its rim)",
         "at most one wrap per path segment; cylinders infinite with fixed winding sense",
         "Schutte1993 muscles -> Thelen 2003 with OpenSim 4 defaults",
     ]

@@ -176,6 +176,7 @@ ModelSpec LoadModelSpec(const std::string& path) {
     if (surface_index.count(ws.name)) throw InputError(path, field + "/name", "duplicate surface name");
     ws.type = s["type"] == "cylinder" ? WrapType::kCylinder
               : s["type"] == "sphere"   ? WrapType::kSphere
+              : s["type"] == "torus"    ? WrapType::kTorus
                                         : WrapType::kEllipsoid;
     const auto& where = frame_of.at(s["body"].get<std::string>());
     ws.frame = where.first;
@@ -196,6 +197,14 @@ ModelSpec LoadModelSpec(const std::string& path) {
     } else if (s.contains("semi_axes") || s.contains("quadrant")) {
       throw InputError(path, field + (s.contains("semi_axes") ? "/semi_axes" : "/quadrant"),
                        "only an ellipsoid has semi-axes and a quadrant");
+    }
+    if (ws.type == WrapType::kTorus) {
+      if (!s.contains("tube_radius")) throw InputError(path, field + "/tube_radius", "a torus needs its tube radius");
+      ws.tube_radius = s["tube_radius"].get<double>();
+      if (!(ws.tube_radius > 0 && ws.tube_radius < ws.radius))
+        throw InputError(path, field + "/tube_radius", "expected 0 < tube_radius < radius (the tendon's hole is radius - tube_radius)");
+    } else if (s.contains("tube_radius")) {
+      throw InputError(path, field + "/tube_radius", "only a torus has a tube radius");
     }
     surface_index[ws.name] = static_cast<int>(i);
     spec.wrap_surfaces.push_back(ws);

@@ -76,13 +76,15 @@ struct CoordinateSpec {
   double damping = 0;                               // c [N m s/rad]
 };
 
-enum class WrapType { kCylinder, kSphere, kEllipsoid };
+enum class WrapType { kCylinder, kSphere, kEllipsoid, kTorus };
 struct WrapSurfaceSpec {
   std::string name;
   WrapType type = WrapType::kCylinder;
   ModelFrame frame = ModelFrame::kGround;
-  FrameTransform pose;  // surface frame in `frame`; cylinder axis = its z; ellipsoid axes = its x, y, z
-  double radius = 0;    // [m] cylinder, sphere; ellipsoid: (a1 a2 a3)^(1/3), informative
+  FrameTransform pose;  // surface frame in `frame`; cylinder axis = its z; ellipsoid axes = its x, y, z;
+                        // torus: centre-line circle in its z = 0 plane about its z axis
+  double radius = 0;    // [m] cylinder, sphere; torus: centre-line radius; ellipsoid: (a1 a2 a3)^(1/3), informative
+  double tube_radius = 0;  // [m] torus only (< radius): the tendon passes through a hole of radius radius − tube_radius
   Vec3d semi_axes{};    // [m] ellipsoid only
   Vec3d side{};         // ellipsoid: the source quadrant as a unit axis of its frame, 0 for "all" (wrap_ellipsoid.h)
 };

@@ -1,5 +1,6 @@
 #include "pipeline/model/muscle_path.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "pipeline/core/error.h"
@@ -90,6 +91,44 @@ WrapResult WrapSphere(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::V
   return out;
 }
 
+WrapResult WrapRing(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Transform& X_GT, double rho) {
+  WrapResult out;
+  out.length = (S - P).norm();
+  const SimTK::Vec3 p = ~X_GT * P, s = ~X_GT * S;
+  if (!(p[2] * s[2] < 0)) {  // both ends on one side: the segment does not pass through the ring
+    out.inside = true;
+    return out;
+  }
+  const SimTK::Vec3 c = p + (p[2] / (p[2] - s[2])) * (s - p);  // where the segment crosses z = 0
+  if (std::hypot(c[0], c[1]) <= rho) return out;               // through the hole: the ring is slack
+  // f(φ) = |X − p| + |s − X| on the rim; f' = (u1 − u2)·X',
+  // f'' = (|X'|² − (u1·X')²)/l1 + (|X'|² − (u2·X')²)/l2 + (u1 − u2)·X'' with X'' = −X.
+  // Newton from the crossing point's direction (the minimum is near it), with
+  // steps capped at 0.5 rad and a fixed 0.1 rad descent step where f'' ≤ 0.
+  double phi = std::atan2(c[1], c[0]);
+  for (int it = 0; it < 60; ++it) {
+    const double cp = std::cos(phi), sp = std::sin(phi);
+    const SimTK::Vec3 X(rho * cp, rho * sp, 0), dX(-rho * sp, rho * cp, 0);
+    const SimTK::Vec3 a = X - p, b = s - X;
+    const double l1 = a.norm(), l2 = b.norm();
+    const SimTK::Vec3 u1 = a / l1, u2 = b / l2;
+    const double g1 = ~u1 * dX, g2 = ~u2 * dX, dd = rho * rho;
+    const double fp = g1 - g2;
+    const double fpp = (dd - g1 * g1) / l1 + (dd - g2 * g2) / l2 - ~(u1 - u2) * X;
+    double step = fpp > 0 ? -fp / fpp : (fp > 0 ? -0.1 : 0.1);
+    step = std::max(-0.5, std::min(0.5, step));
+    phi += step;
+    if (std::abs(step) < 1e-14) break;
+  }
+  const SimTK::Vec3 X(rho * std::cos(phi), rho * std::sin(phi), 0);
+  const double l1 = (X - p).norm(), l2 = (s - X).norm();
+  out.active = true;
+  out.length = l1 + l2;
+  out.angle = std::acos(std::max(-1.0, std::min(1.0, ~((X - p) / l1) * ((s - X) / l2))));
+  out.t1 = out.t2 = X_GT * X;
+  return out;
+}
+
 MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSpec>& surfaces) {
   for (const auto& pt : muscle.path)
     points_.push_back({pt.frame, SimTK::Vec3(pt.location[0], pt.location[1], pt.location[2])});
@@ -107,6 +146,7 @@ MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSp
     sw.pose = SimTK::Transform(SimTK::Rotation(R, true),
                                SimTK::Vec3(ws.pose.origin[0], ws.pose.origin[1], ws.pose.origin[2]));
     sw.radius = ws.radius;
+    sw.tube_radius = ws.tube_radius;
     sw.semi_axes = SimTK::Vec3(ws.semi_axes[0], ws.semi_axes[1], ws.semi_axes[2]);
     sw.side = SimTK::Vec3(ws.side[0], ws.side[1], ws.side[2]);
     sw.sense = w.sense;
@@ -159,13 +199,20 @@ void MusclePath::Evaluate(const FramePoses& X, PathGeometry* out) const {
       } else if (w.type == WrapType::kEllipsoid) {
         r = WrapEllipsoid(prev, next, X_GS, w.semi_axes, w.side);
         if (r.inside) g.degenerate = true;
+      } else if (w.type == WrapType::kTorus) {
+        r = WrapRing(prev, next, X_GS, w.radius - w.tube_radius);
+        if (r.inside) g.degenerate = true;
       } else {
         r = WrapSphere(prev, next, X_GS.p(), w.radius);
         const SimTK::Vec3 pl = ~X_GS * prev, nl = ~X_GS * next;
         if (pl.norm() <= w.radius || nl.norm() <= w.radius) g.degenerate = true;
       }
     }
-    if (r.active) {
+    if (r.active && w.type == WrapType::kTorus) {  // one rim point, no arc
+      g.straight.push_back(1);
+      g.nodes.push_back({w.frame, r.t1});
+      g.wrap_angle[w.index] = r.angle;
+    } else if (r.active) {
       g.straight.push_back(1);
       g.nodes.push_back({w.frame, r.t1});
       g.straight.push_back(0);

@@ -1,5 +1,5 @@
 // Muscle paths: via points on the arm's frames plus at most one wrap surface
-// per straight segment (cylinder, sphere or ellipsoid), docs/model.md §4.
+// per straight segment (cylinder, sphere, ellipsoid or torus), docs/model.md §4.
 //
 // Geometry (all in ground, [m]):
 //   * cylinder (axis z of its frame, radius R, winding sense s = ±1): the
@@ -20,6 +20,20 @@
 //     on the shorter side; active when the segment cuts the sphere (φ > 0).
 //   * ellipsoid (semi-axes a along its frame's axes): a geodesic with tangent
 //     ends, wrap_ellipsoid.h.
+//   * torus (a retinaculum, the source's WrapTorus: centre-line circle of
+//     radius R_c in its frame's z = 0 plane, tube radius r): the tendon runs
+//     through the hole, of radius ρ = R_c − r. Where the straight segment
+//     crosses the plane inside the hole the ring is slack; otherwise the path
+//     bends over the hole's rim at
+//       X(φ*) = ρ(cos φ*, sin φ*, 0),  φ* = argmin_φ |P − X(φ)| + |X(φ) − S|
+//     (a via point that slides round the rim; Newton from the crossing
+//     point's direction). At the rim the bend is 0, so l is C¹ at lift-off.
+//     The tube's rounding is left out: over a bend θ it would move the
+//     apex of the two straight pieces towards the ring's axis by
+//     r(1/cos(θ/2) − 1). (OpenSim wraps a cylinder of radius r on the
+//     tangent at the circle point nearest the line; an infinite cylinder
+//     there jumps where a path point comes within r of its axis,
+//     docs/model.md §4.)
 // A path's length is the sum over its pieces; its lengthening speed is
 // Σ_straight u·(v_end − v_start) with the tangent points taken as material
 // points of the wrap body (the envelope theorem: sliding of the contact
@@ -52,6 +66,11 @@ struct WrapResult {
 WrapResult WrapCylinder(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Transform& X_GC, double radius,
                         int sense);
 WrapResult WrapSphere(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Vec3& center, double radius);
+// X_GT: torus frame in ground; rho: the hole's radius R_c − r [m]. When
+// active, t1 = t2 = the rim point and angle is the bend θ = acos(u_in·u_out).
+// `inside` when P and S are on the same side of the ring's plane (the segment
+// does not pass through it).
+WrapResult WrapRing(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Transform& X_GT, double rho);
 
 struct PathNode {
   ModelFrame frame = ModelFrame::kGround;
@@ -77,7 +96,8 @@ class MusclePath {
  private:
   struct Point { ModelFrame frame; SimTK::Vec3 location; };
   struct Wrap { bool present = false; WrapType type = WrapType::kCylinder; ModelFrame frame = ModelFrame::kGround;
-                SimTK::Transform pose; double radius = 0; SimTK::Vec3 semi_axes, side; int sense = 1; int index = -1;
+                SimTK::Transform pose; double radius = 0, tube_radius = 0;
+                SimTK::Vec3 semi_axes, side; int sense = 1; int index = -1;
                 // Ellipsoid whose segment ends both sit on its body: the wrap, in the
                 // surface frame, is a constant (computed once).
                 bool fixed = false; WrapResult fixed_local; };

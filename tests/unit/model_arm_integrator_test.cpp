@@ -70,9 +70,10 @@ TEST(ArmIntegrator, EsdirkAgreesWithCPodesThroughImpactAndSliding) {
   // method and Jacobian): ESDIRK at 1e-5 and CPodes at 1e-6 agree to 0.05 µm.
   EXPECT_LT(PositionDifference(fine, ref), 5e-8);
   EXPECT_LT(AngleDifference(fine, ref), 1e-4 * kDeg);
-  // The peg has slid ~8 mm down the bore (from 30 mm deep): the comparison is
-  // not trivial. (7.9 mm since the issue-11 paths; 8.0 before.)
-  EXPECT_LT(ref.z, -0.0375);
+  // The peg has slid ~7 mm down the bore (from 30 mm deep): the comparison is
+  // not trivial. (7.1 mm since the retinacula are rings, the wrist extensors'
+  // moment arms smaller; 7.9 mm with the issue-11 ellipsoid; 8.0 before.)
+  EXPECT_LT(ref.z, -0.0365);
 }
 
 TEST(ArmIntegrator, EsdirkConservesEnergyWithoutDissipation) {

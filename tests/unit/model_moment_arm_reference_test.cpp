@@ -39,19 +39,16 @@ const Ranges kTrials = {"trials", {-42.31, 19.82, -52.13, -6.00, -35.91}, {6.87,
 // Entries allowed outside max(20 %, 2 mm) in a range set, with their bound [m]
 // (the measured worst difference, rounded up).
 struct Exception { const Ranges* ranges; const char* muscle; const char* coordinate; double bound; const char* reason; };
-const char kEcrlTorus[] =
-    "the ECRL retinaculum (torus on the proximal row) is a via point at the torus centre; the tendon cannot "
-    "move inside the ring, so the flexion arm is up to 4 mm (40-50 %) above the source";
 const char kEcuTorus[] =
-    "the ECU retinaculum (torus on the radius) is a via point as well: in wrist extension and at large ulnar "
-    "deviation the flexion and deviation arms are 2.5-5.3 mm above the source";
+    "ECU in wrist extension at large ulnar deviation (flexion -36 deg, deviation 25 deg): the flexion arm is up "
+    "to 6.4 mm and the deviation arm 4.7 mm above the source. Not the retinaculum's model: with the tendon held "
+    "at the torus centre (a via point) they were 5.3 / 4.9 mm, with the rim of the hole 6.4 / 4.7, with the "
+    "tube's rounding (a cylinder on the binding cross-section) 5.6 / 4.8 mm; elsewhere ECU is within 2 mm";
 const char kPtLowElbow[] =
     "PT about pro_sup at elbow 20-27 deg (the trials' lower elbow range): 2.1-2.2 mm (22 %) above the source; "
     "the PT wrap over Elbow_PT_ECRL is active there, and a geodesic is not OpenSim's planar fan path";
 const Exception kExceptions[] = {
-    {&kMovements, "ECRL", "flexion", 0.0040, kEcrlTorus},
-    {&kTrials, "ECRL", "flexion", 0.0045, kEcrlTorus},
-    {&kTrials, "ECU", "flexion", 0.0055, kEcuTorus},
+    {&kTrials, "ECU", "flexion", 0.0065, kEcuTorus},
     {&kTrials, "ECU", "deviation", 0.0050, kEcuTorus},
     {&kTrials, "PT", "pro_sup", 0.0025, kPtLowElbow},
 };

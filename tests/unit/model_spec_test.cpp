@@ -108,6 +108,18 @@ TEST(ModelSpec, RejectsBadFilesNamingTheField) {
   const size_t c = surface(j, "TRI");
   j["wrap_surfaces"][c]["quadrant"] = "x";
   ExpectRejected(j, "quadrant_on_a_cylinder", "/wrap_surfaces/" + std::to_string(c) + "/quadrant");
+  // A torus (a retinaculum) needs a tube thinner than its centre-line radius.
+  j = Shipped();
+  const size_t t = surface(j, "ECRL");
+  ASSERT_EQ(j["wrap_surfaces"][t]["type"], "torus");
+  j["wrap_surfaces"][t].erase("tube_radius");
+  ExpectRejected(j, "torus_without_tube", "/wrap_surfaces/" + std::to_string(t) + "/tube_radius");
+  j = Shipped();
+  j["wrap_surfaces"][t]["tube_radius"] = j["wrap_surfaces"][t]["radius"];
+  ExpectRejected(j, "torus_without_hole", "/wrap_surfaces/" + std::to_string(t) + "/tube_radius");
+  j = Shipped();
+  j["wrap_surfaces"][c]["tube_radius"] = 0.001;
+  ExpectRejected(j, "tube_on_a_cylinder", "/wrap_surfaces/" + std::to_string(c) + "/tube_radius");
 }
 
 TEST(ModelSpec, EllipsoidQuadrantAndShorterSideCylinder) {
