@@ -101,6 +101,8 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.insert_duration = doc.at("/insert/duration_s"_json_pointer);
   e.ilc_trials = doc.at("/ilc/trials"_json_pointer);
   if (doc.at("ilc").contains("q_filter_hz")) e.ilc_q_filter_hz = doc.at("/ilc/q_filter_hz"_json_pointer).get<double>();
+  if (doc.at("ilc").contains("learn_above_depth_mm"))
+    e.ilc_learn_above_depth = 1e-3 * doc.at("/ilc/learn_above_depth_mm"_json_pointer).get<double>();
   for (auto it = doc.at("dysfunction_sets").begin(); it != doc.at("dysfunction_sets").end(); ++it)
     e.dysfunction_sets[std::stoi(it.key())] = it.value().get<std::vector<std::string>>();
 

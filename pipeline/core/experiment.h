@@ -104,6 +104,9 @@ struct Experiment {
   double insert_duration = 0;            // s
   int ilc_trials = 0;
   std::optional<double> ilc_q_filter_hz;  // Q-filter cutoff (iterative_learning.h); nullopt = none
+  // Ticks whose peg is deeper than this in the bore [m] are not learned from
+  // (ilc.learn_above_depth_mm; assembly_options.h NextFeedforward); nullopt = every tick (Eq. 33).
+  std::optional<double> ilc_learn_above_depth;
   std::map<int, std::vector<std::string>> dysfunction_sets;
   std::vector<Condition> conditions;
   TrialControllerConfig trial_controller;

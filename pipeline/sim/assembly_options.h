@@ -10,6 +10,9 @@
 //                         tick j is stage 2's while j·T < T2, stage 3's after (AriePlanner);
 //   NextFeedforward       h_ff of trial k ≥ 2 from trial k−1's learning window (Eq. 33–34), then
 //                         the experiment's Q-filter when it has one (iterative_learning.h);
+//                         with a depth limit d, the ticks whose peg was deeper than d in the
+//                         bore contribute no error (e = ė = 0 there: h_ff keeps its value),
+//                         since the bore, not the arm, sets the orientation there;
 //   RestingStartState     the state a trial starts from: joint angles q, activations and
 //                         excitations at rest (q̇ = 0), fibers in equilibrium (Eq. 4).
 #pragma once
@@ -38,7 +41,8 @@ int IlcTrialsOf(const Experiment& experiment, const Condition& condition);
 std::vector<const StageGains*> GainsOfTicks(const AssemblyControllerOptions& options);
 
 Eigen::MatrixXd NextFeedforward(const LearningWindow& previous, const std::vector<const StageGains*>& gains_of_tick,
-                                const AssemblyControllerOptions& options, int trial, std::optional<double> q_filter_hz);
+                                const AssemblyControllerOptions& options, int trial, std::optional<double> q_filter_hz,
+                                std::optional<double> learn_above_depth = std::nullopt);
 
 // NumericalError (prefixed with `where`) when a fiber has no equilibrium.
 SimTK::State RestingStartState(const Arm& arm, const Vector5d& q, const Eigen::VectorXd& activations,

@@ -200,6 +200,7 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
   w.e = Eigen::MatrixXd::Zero(N, 2);
   w.edot = Eigen::MatrixXd::Zero(N, 2);
   w.h_ff = h_ff;
+  w.z = Eigen::VectorXd::Zero(N);
   w.stage_of_tick.assign(static_cast<size_t>(N), ArieStage::kSettle);
   for (int j = 0; j < N; ++j)
     if (j * o.control_period >= o.plan.settle_duration - 1e-9) w.stage_of_tick[static_cast<size_t>(j)] = ArieStage::kRotate;
@@ -228,6 +229,7 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
         row.h_ff = h_ff.row(j).transpose();
         w.e.row(j) = row.e.transpose();
         w.edot.row(j) = row.edot.transpose();
+        w.z[j] = in.pose.z;
       }
     }
     const Eigen::VectorXd h = row.h_fb + row.h_ff;

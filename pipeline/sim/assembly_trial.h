@@ -105,6 +105,7 @@ ApproachResult RunApproach(const Arm& arm, const SimTK::State& initial, const Ei
 struct LearningWindow {
   Eigen::MatrixXd e, edot;   // N × 2
   Eigen::MatrixXd h_ff;      // N × n_ch, the feed-forward this trial used
+  Eigen::VectorXd z;         // N, the peg's bottom-face centre height in the hole frame [m] (< 0: in the bore)
   std::vector<ArieStage> stage_of_tick;  // N
 };
 

@@ -96,7 +96,8 @@ SweepPointResult RunSweepPoint(const SweepPoint& point, const SweepContext& c) {
     if (point.controller.learned)
       h_ff = c.learned_h_ff.at(point.feedback);
     else if (k > 1)
-      h_ff = NextFeedforward(previous, gains_of_tick, o, k, c.experiment.ilc_q_filter_hz);  // Eq. 33–34, Q
+      h_ff = NextFeedforward(previous, gains_of_tick, o, k, c.experiment.ilc_q_filter_hz,
+                             c.experiment.ilc_learn_above_depth);  // Eq. 33–34, Q
     AssemblyTrialResult trial;
     try {
       trial = RunAssemblyTrial(*trial_arm, stage1, o, h_ff, u0);

@@ -141,17 +141,21 @@ LearningWindow WindowFromTree(const io::ArtefactTree& tree, const std::string& g
   const io::Dataset* stage = tree.find(g + "/stage");
   const io::Dataset* e = tree.find(g + "/e");
   const io::Dataset* h = tree.find(g + "/h_ff");
-  if (!stage || !e || !h || h->dims.size() != 2 || static_cast<int>(h->dims[1]) != channels)
-    throw InputError(file, g, "checkpointed trial lacks stage, e or h_ff of the expected shape");
+  const io::Dataset* pose = tree.find(g + "/pose");
+  if (!stage || !e || !h || h->dims.size() != 2 || static_cast<int>(h->dims[1]) != channels || !pose ||
+      pose->dims.size() != 2 || pose->dims[1] != 6)
+    throw InputError(file, g, "checkpointed trial lacks stage, e, h_ff or pose of the expected shape");
   LearningWindow w;
   w.e = Eigen::MatrixXd::Zero(N, 2);
   w.edot = Eigen::MatrixXd::Zero(N, 2);
   w.h_ff = Eigen::MatrixXd::Zero(N, channels);
+  w.z = Eigen::VectorXd::Zero(N);
   int j = 0;
   for (size_t row = 0; row < stage->i64.size() && j < N; ++row) {
     if (stage->i64[row] != 2 && stage->i64[row] != 3) continue;
     for (int c = 0; c < 2; ++c) w.e(j, c) = e->f64[row * 2 + static_cast<size_t>(c)];
     for (int c = 0; c < channels; ++c) w.h_ff(j, c) = h->f64[row * static_cast<size_t>(channels) + static_cast<size_t>(c)];
+    w.z[j] = pose->f64[row * 6 + 2];
     if (j > 0) w.edot.row(j) = (w.e.row(j) - w.e.row(j - 1)) / period;
     ++j;
   }
@@ -285,7 +289,8 @@ std::string RunTrialsStage(const TrialsRequest& r, Progress& progress) {
     }
     Eigen::MatrixXd h_ff = Eigen::MatrixXd::Zero(N, o.W.cols());
     if (k > 1) {
-      h_ff = NextFeedforward(previous, gains_of_tick, o, k, s.experiment.ilc_q_filter_hz);  // Eq. 33–34, Q
+      h_ff = NextFeedforward(previous, gains_of_tick, o, k, s.experiment.ilc_q_filter_hz,
+                             s.experiment.ilc_learn_above_depth);  // Eq. 33–34, Q
     }
     AssemblyTrialResult trial = RunAssemblyTrial(*arm, approach, o, h_ff, u0);
     const AssemblyTrialMetrics m = ComputeTrialMetrics(trial, s.experiment.success_depth, arm->geometry().hole_radius - arm->geometry().peg_radius);

@@ -137,6 +137,10 @@ class StageBadInput : public testing::CiUpstreamSuite {
       add("unknown orientation pivot", kModel,
           EditedJson(kCi, d + "/pivot.json", [](nlohmann::json& j) { j["trial_controller"]["orientation_pivot"] = "elbow"; }),
           {}, "orientation_pivot");
+    if (stage == "msk-trials")
+      add("non-positive learning depth", kModel,
+          EditedJson(kCi, d + "/learn_depth.json", [](nlohmann::json& j) { j["ilc"]["learn_above_depth_mm"] = 0.0; }),
+          {}, "learn_above_depth_mm");
     if (stage == "msk-cmc")  // movements.h5 recorded the model it was made from
       add("model changed after the movements were made",
           EditedJson(kModel, d + "/model_changed.json", [](nlohmann::json& j) { j["description"] = "changed"; }), kCi,
