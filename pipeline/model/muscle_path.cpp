@@ -208,15 +208,13 @@ void MusclePath::Evaluate(const FramePoses& X, PathGeometry* out) const {
         if (pl.norm() <= w.radius || nl.norm() <= w.radius) g.degenerate = true;
       }
     }
-    if (r.active && w.type == WrapType::kTorus) {  // one rim point, no arc
+    if (r.active) {
       g.straight.push_back(1);
       g.nodes.push_back({w.frame, r.t1});
-      g.wrap_angle[w.index] = r.angle;
-    } else if (r.active) {
-      g.straight.push_back(1);
-      g.nodes.push_back({w.frame, r.t1});
-      g.straight.push_back(0);
-      g.nodes.push_back({w.frame, r.t2});
+      if (w.type != WrapType::kTorus) {  // a ring bends the path at one rim point: no arc
+        g.straight.push_back(0);
+        g.nodes.push_back({w.frame, r.t2});
+      }
       g.wrap_angle[w.index] = r.angle;
     }
     g.straight.push_back(1);

@@ -75,16 +75,13 @@ std::vector<const StageGains*> GainsOfTicks(const AssemblyControllerOptions& o) 
 Eigen::MatrixXd NextFeedforward(const LearningWindow& previous, const std::vector<const StageGains*>& gains_of_tick,
                                 const AssemblyControllerOptions& o, int trial, std::optional<double> q_filter_hz,
                                 std::optional<double> learn_above_depth) {
-  Eigen::MatrixXd h_ff;
+  Eigen::MatrixXd e = previous.e, edot = previous.edot;
   if (learn_above_depth) {
-    MSK_DEMAND(previous.z.size() == previous.e.rows(), "learning window without the peg's depth");
-    Eigen::MatrixXd e = previous.e, edot = previous.edot;
+    MSK_DEMAND(previous.z.size() == e.rows(), "learning window without the peg's depth");
     for (Eigen::Index j = 0; j < e.rows(); ++j)
       if (previous.z[j] < -*learn_above_depth) e.row(j).setZero(), edot.row(j).setZero();
-    h_ff = LearnFeedforward(previous.h_ff, e, edot, gains_of_tick, o.G, trial);
-  } else {
-    h_ff = LearnFeedforward(previous.h_ff, previous.e, previous.edot, gains_of_tick, o.G, trial);
   }
+  Eigen::MatrixXd h_ff = LearnFeedforward(previous.h_ff, e, edot, gains_of_tick, o.G, trial);
   if (q_filter_hz) h_ff = ZeroPhaseLowPass(h_ff, *q_filter_hz, o.control_period);
   return h_ff;
 }
