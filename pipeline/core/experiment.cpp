@@ -96,7 +96,14 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.quantisation_step = doc.at("/feedback/quantisation_step_deg"_json_pointer).get<double>() * kRadPerDeg;
   for (const char* fb : {"high-precision", "low-precision"}) {
     const auto& g = doc.at("gains").at(fb);
-    e.gains[fb] = {Gains(g.at("settle")), Gains(g.at("rotate"))};
+    e.gains[fb] = {Gains(g.at("settle")), Gains(g.at("rotate")), std::nullopt};
+    if (g.contains("insert")) {
+      StageGains insert;
+      insert.K_fb = g.at("/insert/K_fb"_json_pointer);
+      insert.D_fb = g.at("/insert/D_fb"_json_pointer);
+      insert.duration = doc.at("/insert/duration_s"_json_pointer);
+      e.gains[fb].insert = insert;
+    }
   }
   e.insert_duration = doc.at("/insert/duration_s"_json_pointer);
   e.ilc_trials = doc.at("/ilc/trials"_json_pointer);
@@ -125,6 +132,10 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
                                                      std::to_string(e.u_U));
   if (!(e.cmc.excitation_min < e.cmc.excitation_max))
     throw InputError(file, "/cmc/excitation_bounds", "expected [lower, upper] with lower < upper");
+  for (const auto& [fb, g] : e.gains)
+    if (g.insert && e.trial_controller.insert_excitation == "u_L")
+      throw InputError(file, "/gains/" + fb + "/insert",
+                       "stage-4 orientation feedback needs /trial_controller/insert_excitation \"tonic\" (u_L holds every muscle at its minimum)");
   if (e.mu_dynamic > e.mu_static)
     throw InputError(file, "/task/friction/dynamic", "expected dynamic friction <= static friction");
   for (const auto& [k, muscles] : e.dysfunction_sets)

@@ -25,6 +25,9 @@ struct StageGains {  // one row of docs/method.md §5's tables
 struct GainSet {
   StageGains settle;  // ARIE stage 2
   StageGains rotate;  // ARIE stage 3
+  // Stage 4: PD feedback holding θd = 0 (K_fb, D_fb only; no learning, the window is
+  // stages 2–3). nullopt = no orientation control in stage 4, the paper's stage 4.
+  std::optional<StageGains> insert;
 };
 
 struct BasicMovementConfig {

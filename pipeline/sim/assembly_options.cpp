@@ -50,6 +50,8 @@ nlohmann::json AssemblyOptionsJson(const AssemblyControllerOptions& o) {
           {"insert_excitation", ToString(o.insert_excitation)},
           {"settle", GainsJson(o.gains.settle)},
           {"rotate", GainsJson(o.gains.rotate)},
+          {"insert_feedback", o.gains.insert ? nlohmann::json{{"K_fb", o.gains.insert->K_fb}, {"D_fb", o.gains.insert->D_fb}}
+                                             : nlohmann::json(nullptr)},
           {"insert_duration_s", o.plan.insert_duration},
           {"approach_timeout_s", o.plan.approach_timeout},
           {"u_L", o.u_L},

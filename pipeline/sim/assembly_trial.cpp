@@ -59,6 +59,12 @@ void AssemblyControllerOptions::validate(int num_muscles) const {
   hold.validate();
   if (!(press_rotate >= 0) || !(press_insert >= 0) || !std::isfinite(press_rotate + press_insert))
     throw InputError("", "press_force", "expected forces >= 0 N");
+  if (gains.insert) {
+    if (!(gains.insert->K_fb >= 0) || !(gains.insert->D_fb >= 0) || !std::isfinite(gains.insert->K_fb + gains.insert->D_fb))
+      throw InputError("", "gains/insert", "expected K_fb, D_fb >= 0");
+    if (insert_excitation == InsertExcitation::kMinimum)
+      throw InputError("", "gains/insert", "stage-4 orientation feedback needs insert_excitation tonic (u_L holds every muscle)");
+  }
 }
 
 int LearningTicks(const AssemblyControllerOptions& o) {
@@ -95,6 +101,11 @@ Eigen::VectorXd Clamp(const AssemblyControllerOptions& o, Eigen::VectorXd u) {
     if (IsDysfunctional(o, static_cast<int>(i))) u[i] = o.u_L;
   return u;
 }
+
+// Stage-4 feedback acts while the peg's bottom-face centre is this far below the hole's top
+// [m]: deeper than any penetration (µm) and than a rim resting in the mouth, so the peg is in
+// the bore.
+constexpr double kInsertFeedbackDepth = 1e-3;
 
 // The tonic part of stages 2–4, tick by tick.
 class TonicPart {
@@ -217,13 +228,18 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
     const Eigen::Vector2d seen = feedback.Seen(Orientation(in.pose));
     const ArieStage stage = planner.Update(t, true, in.touching, seen);
     const bool active = stage == ArieStage::kSettle || stage == ArieStage::kRotate;
+    const bool insert_feedback = stage == ArieStage::kInsert && o.gains.insert.has_value();
+    // Stage 4 straightens a peg that is in the bore; one left on the top face (a failed trial)
+    // is not turned: there the D term on a bouncing peg kicked the arm (0.055 mm penetration).
+    const bool in_bore = in.pose.z < -kInsertFeedbackDepth;
     Row row{static_cast<int>(stage), seen, planner.DesiredOrientation(t), Eigen::Vector2d::Zero(),
             Eigen::Vector2d::Zero(), zero_ch, zero_ch};
-    if (active) {
-      row.e = seen - row.desired;  // Eq. 31
+    if (active || insert_feedback) {
+      row.e = seen - row.desired;  // Eq. 31 (θd = 0 in stage 4)
       row.edot = rate.Update(row.e);
-      const StageGains& g = stage == ArieStage::kSettle ? o.gains.settle : o.gains.rotate;
-      row.h_fb = FeedbackIntensity(g, o.G, row.e, row.edot);
+      const StageGains& g = stage == ArieStage::kSettle ? o.gains.settle
+                            : stage == ArieStage::kRotate ? o.gains.rotate : *o.gains.insert;
+      if (active || in_bore) row.h_fb = FeedbackIntensity(g, o.G, row.e, row.edot);
       const int j = planner.LearningIndex(t, o.control_period);
       if (j >= 0) {
         row.h_ff = h_ff.row(j).transpose();

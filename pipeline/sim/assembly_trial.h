@@ -17,7 +17,9 @@
 //   kPosture: u0 = PostureHold::Solve at the current state, every tick (default).
 // Dysfunctional muscles are held at u_L from stage 2 on. Stage 4 (insert) drops the
 // orientation control: u = u0 (InsertExcitation::kTonic) or u = u_L for every muscle
-// (kMinimum, "most muscles relax").
+// (kMinimum, "most muscles relax"); with gains.insert set (kTonic only) it keeps the PD part
+// on θd = 0 instead, h = h_fb = −G (K_fb e + D_fb ė), e = θ_seen − 0, no learning, while
+// the peg's bottom-face centre is more than 1 mm below the hole's top (in the bore).
 // Units: SI (s, m, rad, N); excitations dimensionless.
 #pragma once
 

@@ -141,6 +141,10 @@ class StageBadInput : public testing::CiUpstreamSuite {
       add("non-positive learning depth", kModel,
           EditedJson(kCi, d + "/learn_depth.json", [](nlohmann::json& j) { j["ilc"]["learn_above_depth_mm"] = 0.0; }),
           {}, "learn_above_depth_mm");
+    if (stage == "msk-trials")
+      add("stage-4 feedback with every muscle at u_L", kModel,
+          EditedJson(kCi, d + "/insert_fb.json", [](nlohmann::json& j) { j["trial_controller"]["insert_excitation"] = "u_L"; }),
+          {}, "/gains/high-precision/insert");
     if (stage == "msk-cmc")  // movements.h5 recorded the model it was made from
       add("model changed after the movements were made",
           EditedJson(kModel, d + "/model_changed.json", [](nlohmann::json& j) { j["description"] = "changed"; }), kCi,

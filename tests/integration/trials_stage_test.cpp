@@ -94,15 +94,43 @@ TEST_F(TrialsStage, WritesAValidArtefactWithEveryTrialAndItsMetrics) {
     // The four ARIE stages, in order, each present.
     for (int s = 1; s <= 4; ++s) EXPECT_NE(std::find(stage.begin(), stage.end(), s), stage.end()) << g << " stage " << s;
     EXPECT_TRUE(std::is_sorted(stage.begin(), stage.end())) << g;
-    // e = θ_seen − θd in stages 2–3 (high precision: θ_seen = θ), 0 elsewhere.
+    // e = θ_seen − θd in stages 2–4 (high precision: θ_seen = θ; ci.json has stage-4
+    // feedback), 0 in stage 1. In stage 4 the command is the PD part alone, on the insert gains,
+    // while the peg is more than 1 mm down the bore: h_fb = −(K_fb e + D_fb ė) (G = I), else 0;
+    // h_ff = 0.
     const Eigen::MatrixXd e = t.Matrix(g + "/e"), th = t.Matrix(g + "/theta"), td = t.Matrix(g + "/theta_d");
+    const Eigen::MatrixXd h_fb = t.Matrix(g + "/h_fb"), h_ff4 = t.Matrix(g + "/h_ff");
+    const nlohmann::json ci = nlohmann::json::parse(testing::Slurp(kCi));
+    const nlohmann::json insert = ci["gains"]["high-precision"]["insert"];
+    const double T = 1.0 / ci["controller"]["rate_hz"].get<double>();
+    const double K4 = insert["K_fb"], D4 = insert["D_fb"];
+    ASSERT_GT(K4, 0.0);
+    const Eigen::MatrixXd pose = t.Matrix(g + "/pose");
+    int stage4_rows = 0, stage4_in_bore = 0;
     for (size_t i = 0; i < stage.size(); ++i) {
       const Eigen::Index r = static_cast<Eigen::Index>(i);
-      if (stage[i] == 2 || stage[i] == 3)
+      if (stage[i] >= 2 && i + 1 == stage.size()) continue;  // the final state: it repeats the last call
+      if (stage[i] >= 2)
         EXPECT_LT((e.row(r) - (th.row(r) - td.row(r))).cwiseAbs().maxCoeff(), 1e-15) << g << " row " << i;
       else
         EXPECT_EQ(e.row(r).cwiseAbs().maxCoeff(), 0.0) << g << " row " << i;
+      if (stage[i] == 4) {
+        ++stage4_rows;
+        EXPECT_EQ(td.row(r).cwiseAbs().maxCoeff(), 0.0) << g << " row " << i;
+        // The command of row i was chosen at row i's state (pose z of the hole frame).
+        const bool in_bore = pose(r, 2) < -1e-3;
+        stage4_in_bore += in_bore;
+        if (in_bore)
+          // ė = (e − e_prev)/T, one row per controller tick, continuing from stage 3.
+          EXPECT_LT((h_fb.row(r) + K4 * e.row(r) + D4 * (e.row(r) - e.row(r - 1)) / T).cwiseAbs().maxCoeff(), 1e-12)
+              << g << " row " << i;
+        else
+          EXPECT_EQ(h_fb.row(r).cwiseAbs().maxCoeff(), 0.0) << g << " row " << i;
+        EXPECT_EQ(h_ff4.row(r).cwiseAbs().maxCoeff(), 0.0) << g << " row " << i;
+      }
     }
+    EXPECT_GT(stage4_rows, 10) << g;
+    EXPECT_GT(stage4_in_bore, 0) << g << ": the peg never entered the bore, the stage-4 law went untested";
     // Stage 4 ends at θd = 0 (Eq. 13–14 with θF = 0).
     EXPECT_EQ(td.bottomRows(1).cwiseAbs().maxCoeff(), 0.0) << g;
     // The first trial has no feed-forward (h_ff^1 = 0).
@@ -113,6 +141,37 @@ TEST_F(TrialsStage, WritesAValidArtefactWithEveryTrialAndItsMetrics) {
     EXPECT_GE(u.minCoeff(), 0.02 - 1e-15);
     EXPECT_LE(u.maxCoeff(), 1.0);
   }
+}
+
+// Without /gains/<feedback>/insert, stage 4 has no orientation control (the paper's stage 4):
+// e = h = 0 there, and stages 1–3 of the first trial are those of the run with it (stage-4
+// feedback cannot reach back into the learning window).
+TEST_F(TrialsStage, WithoutInsertGainsStageFourHasNoOrientationControlAndStagesOneToThreeAreUnchanged) {
+  const std::string exp = EditedCi(dir_->path(), "no_insert_fb.json", [](nlohmann::json& j) {
+    for (const char* fb : {"high-precision", "low-precision"}) j["gains"][fb].erase("insert");
+    j["ilc"]["trials"] = 1;
+  });
+  const auto r = Trials("high-precision", File("hp_no4.h5"), 1, exp);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  io::ArtefactReader with(File("hp.h5"), "trials"), without(File("hp_no4.h5"), "trials");
+  const std::vector<std::int64_t> stage = without.Ints("/trials/0001/stage");
+  ASSERT_EQ(stage, with.Ints("/trials/0001/stage"));
+  int first4 = -1;
+  for (size_t i = 0; i < stage.size(); ++i)
+    if (stage[i] == 4 && first4 < 0) first4 = static_cast<int>(i);
+  ASSERT_GT(first4, 0);
+  for (const char* name : {"e", "h_fb", "h_ff"}) {
+    const Eigen::MatrixXd a = without.Matrix(std::string("/trials/0001/") + name);
+    EXPECT_EQ(a.bottomRows(a.rows() - first4).cwiseAbs().maxCoeff(), 0.0) << name;
+  }
+  // Every row before the first stage-4 tick: there the two commands part.
+  for (const char* name : {"q", "pose", "theta_d", "e", "h_fb"}) {
+    const Eigen::MatrixXd a = without.Matrix(std::string("/trials/0001/") + name),
+                          b = with.Matrix(std::string("/trials/0001/") + name);
+    EXPECT_EQ((a.topRows(first4) - b.topRows(first4)).cwiseAbs().maxCoeff(), 0.0) << name;
+  }
+  const Eigen::MatrixXd ua = without.Matrix("/trials/0001/u"), ub = with.Matrix("/trials/0001/u");  // muscles × ticks
+  EXPECT_EQ((ua.leftCols(first4) - ub.leftCols(first4)).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST_F(TrialsStage, SameSeedSameDatasetsAtOneAndTwoThreads) {
