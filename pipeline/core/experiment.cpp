@@ -100,8 +100,7 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
     if (g.contains("insert")) {
       StageGains insert;
       insert.K_fb = g.at("/insert/K_fb"_json_pointer);
-      insert.D_fb = g.at("/insert/D_fb"_json_pointer);
-      insert.duration = doc.at("/insert/duration_s"_json_pointer);
+      insert.D_fb = g.at("/insert/D_fb"_json_pointer);  // its duration is /insert's (Experiment::insert_duration)
       e.gains[fb].insert = insert;
     }
   }

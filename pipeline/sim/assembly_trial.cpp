@@ -231,7 +231,8 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
     const bool insert_feedback = stage == ArieStage::kInsert && o.gains.insert.has_value();
     // Stage 4 straightens a peg that is in the bore; one left on the top face (a failed trial)
     // is not turned: there the D term on a bouncing peg kicked the arm (0.055 mm penetration).
-    const bool in_bore = in.pose.z < -kInsertFeedbackDepth;
+    // e and ė are still recorded there.
+    const bool commanded = active || (insert_feedback && in.pose.z < -kInsertFeedbackDepth);
     Row row{static_cast<int>(stage), seen, planner.DesiredOrientation(t), Eigen::Vector2d::Zero(),
             Eigen::Vector2d::Zero(), zero_ch, zero_ch};
     if (active || insert_feedback) {
@@ -239,7 +240,7 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
       row.edot = rate.Update(row.e);
       const StageGains& g = stage == ArieStage::kSettle ? o.gains.settle
                             : stage == ArieStage::kRotate ? o.gains.rotate : *o.gains.insert;
-      if (active || in_bore) row.h_fb = FeedbackIntensity(g, o.G, row.e, row.edot);
+      if (commanded) row.h_fb = FeedbackIntensity(g, o.G, row.e, row.edot);
       const int j = planner.LearningIndex(t, o.control_period);
       if (j >= 0) {
         row.h_ff = h_ff.row(j).transpose();

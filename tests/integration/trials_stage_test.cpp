@@ -69,7 +69,12 @@ TEST_F(TrialsStage, WritesAValidArtefactWithEveryTrialAndItsMetrics) {
   io::ArtefactReader t(File("hp.h5"), "trials");
   EXPECT_EQ(t.StringAttribute("/", "condition"), "high-precision");
   EXPECT_EQ(t.StringAttribute("/", "controller"), "synergy-ilc");
-  const int trials = nlohmann::json::parse(testing::Slurp(kCi))["ilc"]["trials"];
+  const nlohmann::json ci = nlohmann::json::parse(testing::Slurp(kCi));
+  const int trials = ci["ilc"]["trials"];
+  const nlohmann::json insert = ci["gains"]["high-precision"]["insert"];
+  const double K4 = insert["K_fb"], D4 = insert["D_fb"];
+  const double T = 1.0 / ci["controller"]["rate_hz"].get<double>();
+  ASSERT_GT(K4, 0.0);
   EXPECT_EQ(static_cast<int>(t.Instances("/trials").size()), trials);
   const Eigen::Matrix2d S = t.Matrix("/sensitivity/S");
   EXPECT_TRUE(S.allFinite());
@@ -100,11 +105,6 @@ TEST_F(TrialsStage, WritesAValidArtefactWithEveryTrialAndItsMetrics) {
     // h_ff = 0.
     const Eigen::MatrixXd e = t.Matrix(g + "/e"), th = t.Matrix(g + "/theta"), td = t.Matrix(g + "/theta_d");
     const Eigen::MatrixXd h_fb = t.Matrix(g + "/h_fb"), h_ff4 = t.Matrix(g + "/h_ff");
-    const nlohmann::json ci = nlohmann::json::parse(testing::Slurp(kCi));
-    const nlohmann::json insert = ci["gains"]["high-precision"]["insert"];
-    const double T = 1.0 / ci["controller"]["rate_hz"].get<double>();
-    const double K4 = insert["K_fb"], D4 = insert["D_fb"];
-    ASSERT_GT(K4, 0.0);
     const Eigen::MatrixXd pose = t.Matrix(g + "/pose");
     int stage4_rows = 0, stage4_in_bore = 0;
     for (size_t i = 0; i < stage.size(); ++i) {
