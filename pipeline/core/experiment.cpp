@@ -96,12 +96,14 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
   e.quantisation_step = doc.at("/feedback/quantisation_step_deg"_json_pointer).get<double>() * kRadPerDeg;
   for (const char* fb : {"high-precision", "low-precision"}) {
     const auto& g = doc.at("gains").at(fb);
-    e.gains[fb] = {Gains(g.at("settle")), Gains(g.at("rotate")), std::nullopt};
+    e.gains[fb] = {Gains(g.at("settle")), Gains(g.at("rotate")), std::nullopt, std::nullopt};
     if (g.contains("insert")) {
       StageGains insert;
       insert.K_fb = g.at("/insert/K_fb"_json_pointer);
       insert.D_fb = g.at("/insert/D_fb"_json_pointer);  // its duration is /insert's (Experiment::insert_duration)
       e.gains[fb].insert = insert;
+      if (g.at("insert").contains("in_rotate_below_mm"))
+        e.gains[fb].insert_gains_in_rotate_below = 1e-3 * g.at("/insert/in_rotate_below_mm"_json_pointer).get<double>();
     }
   }
   e.insert_duration = doc.at("/insert/duration_s"_json_pointer);

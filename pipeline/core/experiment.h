@@ -28,6 +28,10 @@ struct GainSet {
   // Stage 4: PD feedback holding θd = 0 (K_fb, D_fb only; no learning, the window is
   // stages 2–3). nullopt = no orientation control in stage 4, the paper's stage 4.
   std::optional<StageGains> insert;
+  // With insert set: stage-3 ticks whose peg (bottom-face centre) is deeper than this below
+  // the hole's top [m] take insert's K_fb, D_fb for the PD part; the plan's θd and the
+  // learning are unchanged. nullopt = stage 3 on the rotate gains throughout.
+  std::optional<double> insert_gains_in_rotate_below;
 };
 
 struct BasicMovementConfig {

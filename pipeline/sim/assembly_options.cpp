@@ -42,6 +42,13 @@ nlohmann::json GainsJson(const StageGains& g) {
   return {{"K_fb", g.K_fb}, {"D_fb", g.D_fb}, {"K_ff", g.K_ff}, {"D_ff", g.D_ff}, {"alpha", g.alpha}, {"duration_s", g.duration}};
 }
 
+nlohmann::json InsertFeedbackJson(const GainSet& g) {
+  if (!g.insert) return nullptr;
+  nlohmann::json j{{"K_fb", g.insert->K_fb}, {"D_fb", g.insert->D_fb}};
+  if (g.insert_gains_in_rotate_below) j["in_rotate_below_mm"] = 1e3 * *g.insert_gains_in_rotate_below;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json AssemblyOptionsJson(const AssemblyControllerOptions& o) {
@@ -50,8 +57,7 @@ nlohmann::json AssemblyOptionsJson(const AssemblyControllerOptions& o) {
           {"insert_excitation", ToString(o.insert_excitation)},
           {"settle", GainsJson(o.gains.settle)},
           {"rotate", GainsJson(o.gains.rotate)},
-          {"insert_feedback", o.gains.insert ? nlohmann::json{{"K_fb", o.gains.insert->K_fb}, {"D_fb", o.gains.insert->D_fb}}
-                                             : nlohmann::json(nullptr)},
+          {"insert_feedback", InsertFeedbackJson(o.gains)},
           {"insert_duration_s", o.plan.insert_duration},
           {"approach_timeout_s", o.plan.approach_timeout},
           {"u_L", o.u_L},

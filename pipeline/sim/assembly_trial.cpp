@@ -42,6 +42,11 @@ const char* ToString(PostureHoldOptions::Pivot p) { return p == PostureHoldOptio
 
 const char* ToString(InsertExcitation e) { return e == InsertExcitation::kTonic ? "tonic" : "u_L"; }
 
+// Stage-4 feedback acts while the peg's bottom-face centre is this far below the hole's top
+// [m]: deeper than any penetration (µm) and than a rim resting in the mouth, so the peg is in
+// the bore.
+constexpr double kInsertFeedbackDepth = 1e-3;
+
 void AssemblyControllerOptions::validate(int num_muscles) const {
   if (!(control_period > 0) || !std::isfinite(control_period))
     throw InputError("", "control_period", "expected a period > 0 s");
@@ -64,6 +69,11 @@ void AssemblyControllerOptions::validate(int num_muscles) const {
       throw InputError("", "gains/insert", "expected K_fb, D_fb >= 0");
     if (insert_excitation == InsertExcitation::kMinimum)
       throw InputError("", "gains/insert", "stage-4 orientation feedback needs insert_excitation tonic (u_L holds every muscle)");
+  }
+  if (const auto& d = gains.insert_gains_in_rotate_below) {
+    if (!gains.insert) throw InputError("", "gains/insert/in_rotate_below_mm", "needs the insert gains K_fb, D_fb");
+    if (!(*d > kInsertFeedbackDepth) || !std::isfinite(*d))
+      throw InputError("", "gains/insert/in_rotate_below_mm", "expected a depth > 1 mm");
   }
 }
 
@@ -101,11 +111,6 @@ Eigen::VectorXd Clamp(const AssemblyControllerOptions& o, Eigen::VectorXd u) {
     if (IsDysfunctional(o, static_cast<int>(i))) u[i] = o.u_L;
   return u;
 }
-
-// Stage-4 feedback acts while the peg's bottom-face centre is this far below the hole's top
-// [m]: deeper than any penetration (µm) and than a rim resting in the mouth, so the peg is in
-// the bore.
-constexpr double kInsertFeedbackDepth = 1e-3;
 
 // The tonic part of stages 2–4, tick by tick.
 class TonicPart {
@@ -233,13 +238,17 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
     // is not turned: there the D term on a bouncing peg kicked the arm (0.055 mm penetration).
     // e and ė are still recorded there.
     const bool commanded = active || (insert_feedback && in.pose.z < -kInsertFeedbackDepth);
+    // Stage 3 with the peg down the bore (the jam of docs/trials.md §5.5): the insert gains.
+    const auto& bore = o.gains.insert_gains_in_rotate_below;
+    const bool rotate_in_bore = stage == ArieStage::kRotate && bore && in.pose.z < -*bore;
     Row row{static_cast<int>(stage), seen, planner.DesiredOrientation(t), Eigen::Vector2d::Zero(),
             Eigen::Vector2d::Zero(), zero_ch, zero_ch};
     if (active || insert_feedback) {
       row.e = seen - row.desired;  // Eq. 31 (θd = 0 in stage 4)
       row.edot = rate.Update(row.e);
-      const StageGains& g = stage == ArieStage::kSettle ? o.gains.settle
-                            : stage == ArieStage::kRotate ? o.gains.rotate : *o.gains.insert;
+      const StageGains& g = stage == ArieStage::kSettle                     ? o.gains.settle
+                            : stage == ArieStage::kRotate && !rotate_in_bore ? o.gains.rotate
+                                                                              : *o.gains.insert;
       if (commanded) row.h_fb = FeedbackIntensity(g, o.G, row.e, row.edot);
       const int j = planner.LearningIndex(t, o.control_period);
       if (j >= 0) {

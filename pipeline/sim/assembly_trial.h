@@ -19,7 +19,9 @@
 // orientation control: u = u0 (InsertExcitation::kTonic) or u = u_L for every muscle
 // (kMinimum, "most muscles relax"); with gains.insert set (kTonic only) it keeps the PD part
 // on θd = 0 instead, h = h_fb = −G (K_fb e + D_fb ė), e = θ_seen − 0, no learning, while
-// the peg's bottom-face centre is more than 1 mm below the hole's top (in the bore).
+// the peg's bottom-face centre is more than 1 mm below the hole's top (in the bore). With
+// gains.insert_gains_in_rotate_below set, a stage-3 tick whose peg is deeper than that takes
+// insert's K_fb, D_fb in h_fb too (θd, h_ff and the learning as in the rest of stage 3).
 // Units: SI (s, m, rad, N); excitations dimensionless.
 #pragma once
 

@@ -145,6 +145,11 @@ class StageBadInput : public testing::CiUpstreamSuite {
       add("stage-4 feedback with every muscle at u_L", kModel,
           EditedJson(kCi, d + "/insert_fb.json", [](nlohmann::json& j) { j["trial_controller"]["insert_excitation"] = "u_L"; }),
           {}, "/gains/high-precision/insert");
+    if (stage == "msk-trials")
+      add("stage-3 insert gains above the bore", kModel,
+          EditedJson(kCi, d + "/rotate_below.json",
+                     [](nlohmann::json& j) { j["gains"]["low-precision"]["insert"]["in_rotate_below_mm"] = 0.5; }),
+          {}, "in_rotate_below_mm");
     if (stage == "msk-cmc")  // movements.h5 recorded the model it was made from
       add("model changed after the movements were made",
           EditedJson(kModel, d + "/model_changed.json", [](nlohmann::json& j) { j["description"] = "changed"; }), kCi,

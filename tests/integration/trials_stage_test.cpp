@@ -174,6 +174,49 @@ TEST_F(TrialsStage, WithoutInsertGainsStageFourHasNoOrientationControlAndStagesO
   EXPECT_EQ((ua.leftCols(first4) - ub.leftCols(first4)).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// /gains/<feedback>/insert/in_rotate_below_mm: a stage-3 tick whose peg is deeper than that
+// takes the insert K_fb, D_fb, every other stage-3 tick the rotate ones, and the plan's θd
+// is the same. The ci run goes 1.8–2.3 mm deep in stage 3, so a 1.5 mm depth reaches both
+// branches; every row before the first deep stage-3 tick equals hp.h5's.
+TEST_F(TrialsStage, DeepInTheBoreStageThreeTakesTheInsertGains) {
+  constexpr double kDepth = 1.5e-3;  // [m]
+  const std::string exp = EditedCi(dir_->path(), "rotate_in_bore.json", [&](nlohmann::json& j) {
+    j["gains"]["high-precision"]["insert"]["in_rotate_below_mm"] = kDepth * 1e3;
+    j["ilc"]["trials"] = 1;
+  });
+  const auto r = Trials("high-precision", File("hp_bore3.h5"), 1, exp);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json ci = nlohmann::json::parse(testing::Slurp(kCi));
+  const nlohmann::json& g = ci["gains"]["high-precision"];
+  const double K3 = g["rotate"]["K_fb"], D3 = g["rotate"]["D_fb"], K4 = g["insert"]["K_fb"], D4 = g["insert"]["D_fb"];
+  ASSERT_NE(K3, K4);
+  const double T = 1.0 / ci["controller"]["rate_hz"].get<double>();
+  io::ArtefactReader t(File("hp_bore3.h5"), "trials"), ref(File("hp.h5"), "trials");
+  const std::vector<std::int64_t> stage = t.Ints("/trials/0001/stage");
+  const Eigen::MatrixXd e = t.Matrix("/trials/0001/e"), h_fb = t.Matrix("/trials/0001/h_fb");
+  const Eigen::MatrixXd pose = t.Matrix("/trials/0001/pose");
+  int deep = 0, shallow = 0, first_deep = -1;
+  for (size_t i = 0; i + 1 < stage.size(); ++i) {
+    if (stage[i] != 3) continue;
+    const Eigen::Index k = static_cast<Eigen::Index>(i);
+    const bool in_bore = pose(k, 2) < -kDepth;
+    const double K = in_bore ? K4 : K3, D = in_bore ? D4 : D3;
+    (in_bore ? deep : shallow)++;
+    if (in_bore && first_deep < 0) first_deep = static_cast<int>(i);
+    // G = I on the ci synergies' channels (h = intensities per DoF).
+    EXPECT_LT((h_fb.row(k) + K * e.row(k) + D * (e.row(k) - e.row(k - 1)) / T).cwiseAbs().maxCoeff(), 1e-12)
+        << "row " << i << (in_bore ? " (deep)" : " (shallow)");
+  }
+  EXPECT_GT(deep, 0) << "the peg never went " << kDepth * 1e3 << " mm deep in stage 3: the insert branch went untested";
+  EXPECT_GT(shallow, 0);
+  ASSERT_GT(first_deep, 0);
+  EXPECT_EQ(t.Matrix("/trials/0001/theta_d"), ref.Matrix("/trials/0001/theta_d"));
+  for (const char* name : {"q", "pose", "e", "h_fb"}) {
+    const Eigen::MatrixXd a = t.Matrix(std::string("/trials/0001/") + name), b = ref.Matrix(std::string("/trials/0001/") + name);
+    EXPECT_EQ((a.topRows(first_deep) - b.topRows(first_deep)).cwiseAbs().maxCoeff(), 0.0) << name;
+  }
+}
+
 TEST_F(TrialsStage, SameSeedSameDatasetsAtOneAndTwoThreads) {
   const auto r = Trials("high-precision", File("hp_t2.h5"), 2);
   ASSERT_EQ(r.exit_code, 0) << r.err;
