@@ -103,14 +103,14 @@ Experiment ExperimentFromJson(const nlohmann::json& doc, const std::string& file
       insert.D_fb = g.at("/insert/D_fb"_json_pointer);  // its duration is /insert's (Experiment::insert_duration)
       e.gains[fb].insert = insert;
       if (g.at("insert").contains("in_rotate_below_mm"))
-        e.gains[fb].insert_gains_in_rotate_below = 1e-3 * g.at("/insert/in_rotate_below_mm"_json_pointer).get<double>();
+        e.gains[fb].insert_gains_in_rotate_below = kMm * g.at("/insert/in_rotate_below_mm"_json_pointer).get<double>();
     }
   }
   e.insert_duration = doc.at("/insert/duration_s"_json_pointer);
   e.ilc_trials = doc.at("/ilc/trials"_json_pointer);
   if (doc.at("ilc").contains("q_filter_hz")) e.ilc_q_filter_hz = doc.at("/ilc/q_filter_hz"_json_pointer).get<double>();
   if (doc.at("ilc").contains("learn_above_depth_mm"))
-    e.ilc_learn_above_depth = 1e-3 * doc.at("/ilc/learn_above_depth_mm"_json_pointer).get<double>();
+    e.ilc_learn_above_depth = kMm * doc.at("/ilc/learn_above_depth_mm"_json_pointer).get<double>();
   for (auto it = doc.at("dysfunction_sets").begin(); it != doc.at("dysfunction_sets").end(); ++it)
     e.dysfunction_sets[std::stoi(it.key())] = it.value().get<std::vector<std::string>>();
 

@@ -87,7 +87,7 @@ Eigen::MatrixXd NextFeedforward(const LearningWindow& previous, const std::vecto
   if (learn_above_depth) {
     MSK_DEMAND(previous.z.size() == e.rows(), "learning window without the peg's depth");
     for (Eigen::Index j = 0; j < e.rows(); ++j)
-      if (previous.z[j] < -*learn_above_depth) e.row(j).setZero(), edot.row(j).setZero();
+      if (DeeperThan(previous.z[j], *learn_above_depth)) e.row(j).setZero(), edot.row(j).setZero();
   }
   Eigen::MatrixXd h_ff = LearnFeedforward(previous.h_ff, e, edot, gains_of_tick, o.G, trial);
   if (q_filter_hz) h_ff = ZeroPhaseLowPass(h_ff, *q_filter_hz, o.control_period);

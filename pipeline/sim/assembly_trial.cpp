@@ -237,10 +237,10 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
     // Stage 4 straightens a peg that is in the bore; one left on the top face (a failed trial)
     // is not turned: there the D term on a bouncing peg kicked the arm (0.055 mm penetration).
     // e and ė are still recorded there.
-    const bool commanded = active || (insert_feedback && in.pose.z < -kInsertFeedbackDepth);
-    // Stage 3 with the peg down the bore (the jam of docs/trials.md §5.5): the insert gains.
+    const bool commanded = active || (insert_feedback && DeeperThan(in.pose.z, kInsertFeedbackDepth));
+    // Stage 3 with the peg deep in the bore (its jam there, docs/trials.md §2, §5.3): the insert gains.
     const auto& bore = o.gains.insert_gains_in_rotate_below;
-    const bool rotate_in_bore = stage == ArieStage::kRotate && bore && in.pose.z < -*bore;
+    const bool rotate_in_bore = stage == ArieStage::kRotate && bore && DeeperThan(in.pose.z, *bore);
     Row row{static_cast<int>(stage), seen, planner.DesiredOrientation(t), Eigen::Vector2d::Zero(),
             Eigen::Vector2d::Zero(), zero_ch, zero_ch};
     if (active || insert_feedback) {

@@ -56,7 +56,7 @@ struct AssemblyControllerOptions {
   InsertExcitation insert_excitation = InsertExcitation::kTonic;
   Eigen::MatrixXd W;                      // n_m × n_ch
   Eigen::MatrixXd G;                      // n_ch × 2
-  GainSet gains;                          // settle (stage 2), rotate (stage 3)
+  GainSet gains;                          // settle (stage 2), rotate (stage 3), insert (stage 4; deep stage-3 ticks)
   FeedbackKind feedback = FeedbackKind::kHighPrecision;
   double quantisation_step = 0.5 * 0.017453292519943295;  // [rad]
   double u_L = 0.02, u_U = 1.0;
@@ -103,6 +103,11 @@ struct ApproachResult {
 };
 ApproachResult RunApproach(const Arm& arm, const SimTK::State& initial, const Eigen::MatrixXd& approach_U,
                            const AssemblyControllerOptions& options);
+
+// Whether a peg whose bottom-face centre is at height z in the hole frame [m] (z up, 0 at the
+// hole's top) is more than depth [m] down the bore: the one depth test of the stage-3/4 gains
+// and of the learning limit.
+inline bool DeeperThan(double z, double depth) { return z < -depth; }
 
 // The learning window of a trial (stages 2–3, indexed from the start of stage 2): what the
 // next trial learns from.

@@ -36,6 +36,12 @@ std::string EditedCi(const std::string& dir, const std::string& name, const std:
 
 using testing::ExpectSameDatasets;
 
+// max |h_fb + K e + D ė| on row r, ė = (e_r − e_{r−1})/T: the PD law h_fb = −G (K e + D ė)
+// with G = I (the ci synergies' channels are one intensity per DoF).
+double PdResidual(const Eigen::MatrixXd& h_fb, const Eigen::MatrixXd& e, Eigen::Index r, double K, double D, double T) {
+  return (h_fb.row(r) + K * e.row(r) + D * (e.row(r) - e.row(r - 1)) / T).cwiseAbs().maxCoeff();
+}
+
 class TrialsStage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -122,8 +128,7 @@ TEST_F(TrialsStage, WritesAValidArtefactWithEveryTrialAndItsMetrics) {
         stage4_in_bore += in_bore;
         if (in_bore)
           // ė = (e − e_prev)/T, one row per controller tick, continuing from stage 3.
-          EXPECT_LT((h_fb.row(r) + K4 * e.row(r) + D4 * (e.row(r) - e.row(r - 1)) / T).cwiseAbs().maxCoeff(), 1e-12)
-              << g << " row " << i;
+          EXPECT_LT(PdResidual(h_fb, e, r, K4, D4, T), 1e-12) << g << " row " << i;
         else
           EXPECT_EQ(h_fb.row(r).cwiseAbs().maxCoeff(), 0.0) << g << " row " << i;
         EXPECT_EQ(h_ff4.row(r).cwiseAbs().maxCoeff(), 0.0) << g << " row " << i;
@@ -203,14 +208,14 @@ TEST_F(TrialsStage, DeepInTheBoreStageThreeTakesTheInsertGains) {
     const double K = in_bore ? K4 : K3, D = in_bore ? D4 : D3;
     (in_bore ? deep : shallow)++;
     if (in_bore && first_deep < 0) first_deep = static_cast<int>(i);
-    // G = I on the ci synergies' channels (h = intensities per DoF).
-    EXPECT_LT((h_fb.row(k) + K * e.row(k) + D * (e.row(k) - e.row(k - 1)) / T).cwiseAbs().maxCoeff(), 1e-12)
-        << "row " << i << (in_bore ? " (deep)" : " (shallow)");
+    EXPECT_LT(PdResidual(h_fb, e, k, K, D, T), 1e-12) << "row " << i << (in_bore ? " (deep)" : " (shallow)");
   }
   EXPECT_GT(deep, 0) << "the peg never went " << kDepth * 1e3 << " mm deep in stage 3: the insert branch went untested";
   EXPECT_GT(shallow, 0);
   ASSERT_GT(first_deep, 0);
-  EXPECT_EQ(t.Matrix("/trials/0001/theta_d"), ref.Matrix("/trials/0001/theta_d"));
+  const Eigen::MatrixXd td = t.Matrix("/trials/0001/theta_d"), td_ref = ref.Matrix("/trials/0001/theta_d");
+  ASSERT_EQ(td.rows(), td_ref.rows());  // both trials ran to the end (stage 4 included)
+  EXPECT_EQ((td - td_ref).cwiseAbs().maxCoeff(), 0.0);
   for (const char* name : {"q", "pose", "e", "h_fb"}) {
     const Eigen::MatrixXd a = t.Matrix(std::string("/trials/0001/") + name), b = ref.Matrix(std::string("/trials/0001/") + name);
     EXPECT_EQ((a.topRows(first_deep) - b.topRows(first_deep)).cwiseAbs().maxCoeff(), 0.0) << name;
