@@ -9,9 +9,9 @@
 // per DoF, the paper's diagonal gains), a muscle map for the muscle-space baseline. The gains
 // (K_fb [1/rad], D_fb [s/rad], K_ff, D_ff, α) are those of the ARIE stage the tick belongs to
 // (settle or rotate, the paper's tables; the controller may take stage 4's K_fb, D_fb for a
-// stage-3 tick deep in the bore, GainSet::insert_gains_in_rotate_below, never for learning). "t + 1" is the next controller tick; the learning
-// window is stages 2–3 indexed from the start of stage 2, and its last sample stands in for
-// the one after it.
+// stage-3 tick deep in the bore, GainSet::insert_gains_in_rotate_below, never for learning).
+// "t + 1" is the next controller tick; the learning window is stages 2–3 indexed from the
+// start of stage 2, and its last sample stands in for the one after it.
 //
 // Q-filter (optional, `ilc.q_filter_hz`; absent = Eq. 33 as printed): h_ff^k = Q[h_ff^k] with
 // Q a zero-phase low-pass, the standard robustness filter of ILC (Bristow, Tharayil & Alleyne

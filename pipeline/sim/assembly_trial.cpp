@@ -246,9 +246,8 @@ AssemblyTrialResult RunAssemblyTrial(const Arm& arm, const ApproachResult& appro
     if (active || insert_feedback) {
       row.e = seen - row.desired;  // Eq. 31 (θd = 0 in stage 4)
       row.edot = rate.Update(row.e);
-      const StageGains& g = stage == ArieStage::kSettle                     ? o.gains.settle
-                            : stage == ArieStage::kRotate && !rotate_in_bore ? o.gains.rotate
-                                                                              : *o.gains.insert;
+      const bool insert_pd = insert_feedback || rotate_in_bore;  // both imply gains.insert
+      const StageGains& g = insert_pd ? *o.gains.insert : stage == ArieStage::kSettle ? o.gains.settle : o.gains.rotate;
       if (commanded) row.h_fb = FeedbackIntensity(g, o.G, row.e, row.edot);
       const int j = planner.LearningIndex(t, o.control_period);
       if (j >= 0) {

@@ -13,7 +13,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <vector>
 
 #include "tests/common/bad_inputs.h"
 #include "tests/common/ci_upstream.h"
@@ -133,23 +135,26 @@ class StageBadInput : public testing::CiUpstreamSuite {
       add("task clearance other than the model's geometry", kModel,
           EditedJson(kCi, d + "/clearance.json", [](nlohmann::json& j) { j["task"]["clearance_mm"] = 0.2; }), {},
           "/task/clearance_mm");
+    // The trial controller's keys: one edited ci.json each, refused naming the field.
+    struct ControllerRow {
+      const char* name;
+      const char* file;
+      std::function<void(nlohmann::json&)> edit;
+      const char* field;
+    };
+    const std::vector<ControllerRow> controller_rows = {
+        {"unknown orientation pivot", "pivot.json",
+         [](nlohmann::json& j) { j["trial_controller"]["orientation_pivot"] = "elbow"; }, "orientation_pivot"},
+        {"non-positive learning depth", "learn_depth.json",
+         [](nlohmann::json& j) { j["ilc"]["learn_above_depth_mm"] = 0.0; }, "learn_above_depth_mm"},
+        {"stage-4 feedback with every muscle at u_L", "insert_fb.json",
+         [](nlohmann::json& j) { j["trial_controller"]["insert_excitation"] = "u_L"; }, "/gains/high-precision/insert"},
+        {"stage-3 insert gains above the bore", "rotate_below.json",
+         [](nlohmann::json& j) { j["gains"]["low-precision"]["insert"]["in_rotate_below_mm"] = 0.5; }, "in_rotate_below_mm"},
+    };
     if (stage == "msk-trials")
-      add("unknown orientation pivot", kModel,
-          EditedJson(kCi, d + "/pivot.json", [](nlohmann::json& j) { j["trial_controller"]["orientation_pivot"] = "elbow"; }),
-          {}, "orientation_pivot");
-    if (stage == "msk-trials")
-      add("non-positive learning depth", kModel,
-          EditedJson(kCi, d + "/learn_depth.json", [](nlohmann::json& j) { j["ilc"]["learn_above_depth_mm"] = 0.0; }),
-          {}, "learn_above_depth_mm");
-    if (stage == "msk-trials")
-      add("stage-4 feedback with every muscle at u_L", kModel,
-          EditedJson(kCi, d + "/insert_fb.json", [](nlohmann::json& j) { j["trial_controller"]["insert_excitation"] = "u_L"; }),
-          {}, "/gains/high-precision/insert");
-    if (stage == "msk-trials")
-      add("stage-3 insert gains above the bore", kModel,
-          EditedJson(kCi, d + "/rotate_below.json",
-                     [](nlohmann::json& j) { j["gains"]["low-precision"]["insert"]["in_rotate_below_mm"] = 0.5; }),
-          {}, "in_rotate_below_mm");
+      for (const ControllerRow& r : controller_rows)
+        add(r.name, kModel, EditedJson(kCi, d + "/" + r.file, r.edit), {}, r.field);
     if (stage == "msk-cmc")  // movements.h5 recorded the model it was made from
       add("model changed after the movements were made",
           EditedJson(kModel, d + "/model_changed.json", [](nlohmann::json& j) { j["description"] = "changed"; }), kCi,

@@ -14,6 +14,7 @@
 #include "pipeline/io/artefact_reader.h"
 #include "pipeline/io/hdf5_store.h"
 #include "tests/common/ci_upstream.h"
+#include "tests/common/edited_experiment.h"
 #include "tests/common/run_tool.h"
 #include "tests/common/same_datasets.h"
 #include "tests/common/temp_dir.h"
@@ -27,11 +28,7 @@ const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16
 const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
 
 std::string EditedCi(const std::string& dir, const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
-  nlohmann::json e = nlohmann::json::parse(testing::Slurp(kCi));
-  edit(e);
-  const std::string path = dir + "/" + name;
-  std::ofstream(path) << e.dump(2);
-  return path;
+  return testing::EditedJson(kCi, dir + "/" + name, edit);
 }
 
 using testing::ExpectSameDatasets;
