@@ -7,6 +7,9 @@
 //     from the press-free hold's by −J_pᵀ (0, 0, F_p).
 //   * Pivot::kPegTip: with a command du on top of u0, τ(u0 + du) − τ(u0 of the kWrist hold)
 //     carries no horizontal force at the tip; with kWrist it carries the command's own.
+//   * The damping: at q = q_ref, moving, the hold's excitations give the contact-free arm
+//     q̈ = −K_v q̇, computed by Arm::Accelerations (all forces: gravity, Coriolis, joint
+//     damping, tendon forces at fibre equilibrium) and not by the hold's linearised plant.
 #include "pipeline/control/posture_hold.h"
 
 #include <gtest/gtest.h>
@@ -122,6 +125,42 @@ TEST(PostureHold, PegTipPivotCancelsTheCommandsHorizontalTipForce) {
   EXPECT_NEAR(w[2], w_command[2], 0.02 * w_command.norm());
   EXPECT_NEAR(w[3], w_command[3], 0.02 * w_command.tail<2>().norm());
   EXPECT_NEAR(w[4], w_command[4], 0.02 * w_command.tail<2>().norm());
+}
+
+// The hold brakes a moving arm at q̈ = −K_v q̇: a hand swinging at ≈ 60°/s, as when a jam of
+// the peg releases (docs/trials.md §2, §5.2), at paper.json's K_v = 60 s⁻¹, ci.json's 30 s⁻¹
+// and the earlier 3 s⁻¹. The muscles must deliver it without reserves, or the damping is only
+// nominal.
+TEST(PostureHold, DampingBrakesAMovingArmAtMinusKvTimesItsVelocity) {
+  ArmOptions contact_free;
+  contact_free.contact = false;
+  const Arm arm(Spec(), contact_free);
+  const Vector5d q = StartPosture();
+  Vector5d qdot;
+  qdot << 0.1, -0.2, 0.5, 1.0, -1.0;  // rad/s, in coordinate order: the wrist at ≈ 60°/s
+  const std::vector<std::string> names = arm.coordinate_names();
+  for (const double kv : {3.0, 30.0, 60.0}) {
+    PostureHoldOptions o = Options(PostureHoldOptions::Pivot::kWrist);
+    o.damping = kv;
+    PostureHold hold(Spec(), o);
+    Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), 0.05);
+    for (int pass = 0; pass < 3; ++pass) u = hold.Solve(q, qdot, q, u, 0.0);
+    ASSERT_LT(hold.residual_torque().norm(), 1e-3) << "K_v " << kv << ": the muscles cannot brake it";
+    SimTK::State s = arm.DefaultState();
+    arm.SetQ(s, q);
+    arm.SetQDot(s, qdot);
+    arm.SetActivations(s, u);
+    arm.SetExcitations(s, u);
+    ASSERT_EQ(arm.EquilibrateMuscles(s), 0);
+    const Vector5d qddot = arm.Accelerations(s);
+    // 2 % of the braking, plus 0.2 rad/s²: the hold's plant takes the tendon forces at the
+    // fibre equilibrium of its warm start, and at 1 rad/s the arm's differ from them by
+    // ≈ 0.1–0.16 rad/s² at the wrist at either K_v (measured).
+    // Without the damping term the error would be K_v·|q̇|, 3–30 rad/s² here.
+    for (int k = 0; k < 5; ++k)
+      EXPECT_NEAR(qddot[k], -kv * qdot[k], 0.02 * kv * qdot.cwiseAbs().maxCoeff() + 0.2)
+          << "K_v " << kv << ", " << names[static_cast<size_t>(k)];
+  }
 }
 
 }  // namespace
