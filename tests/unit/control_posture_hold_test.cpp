@@ -26,6 +26,17 @@ const ModelSpec& Spec() {
   return spec;
 }
 
+// The arm at (q, q̇) with excitation = activation = u and its fibres in equilibrium.
+SimTK::State MuscleState(const Arm& arm, const Vector5d& q, const Vector5d& qdot, const Eigen::VectorXd& u) {
+  SimTK::State s = arm.DefaultState();
+  arm.SetQ(s, q);
+  arm.SetQDot(s, qdot);
+  arm.SetActivations(s, u);
+  arm.SetExcitations(s, u);
+  EXPECT_EQ(arm.EquilibrateMuscles(s), 0);
+  return s;
+}
+
 struct Statics {
   Eigen::Matrix<double, 5, 5> J5;  // rows x, y, z, θx, θy of PegPoseJacobian
   Eigen::MatrixXd R;               // moment arms [n_muscles × 5]
@@ -33,13 +44,7 @@ struct Statics {
   Vector5d q;
   // Muscle torques at excitation = activation = u, fibres in equilibrium, q̇ = 0.
   Vector5d Torque(const Eigen::VectorXd& u) const {
-    SimTK::State s = arm->DefaultState();
-    arm->SetQ(s, q);
-    arm->SetQDot(s, Vector5d::Zero());
-    arm->SetActivations(s, u);
-    arm->SetExcitations(s, u);
-    EXPECT_EQ(arm->EquilibrateMuscles(s), 0);
-    return R.transpose() * arm->TendonForces(s);
+    return R.transpose() * arm->TendonForces(MuscleState(*arm, q, Vector5d::Zero(), u));
   }
   // The tip wrench (f, m) of joint torques τ.
   Eigen::Matrix<double, 5, 1> Wrench(const Vector5d& tau) const { return J5.transpose().fullPivLu().solve(tau); }
@@ -146,13 +151,7 @@ TEST(PostureHold, DampingBrakesAMovingArmAtMinusKvTimesItsVelocity) {
     Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), 0.05);
     for (int pass = 0; pass < 3; ++pass) u = hold.Solve(q, qdot, q, u, 0.0);
     ASSERT_LT(hold.residual_torque().norm(), 1e-3) << "K_v " << kv << ": the muscles cannot brake it";
-    SimTK::State s = arm.DefaultState();
-    arm.SetQ(s, q);
-    arm.SetQDot(s, qdot);
-    arm.SetActivations(s, u);
-    arm.SetExcitations(s, u);
-    ASSERT_EQ(arm.EquilibrateMuscles(s), 0);
-    const Vector5d qddot = arm.Accelerations(s);
+    const Vector5d qddot = arm.Accelerations(MuscleState(arm, q, qdot, u));
     // 2 % of the braking, plus 0.2 rad/s²: the hold's plant takes the tendon forces at the
     // fibre equilibrium of its warm start, and at 1 rad/s the arm's differ from them by
     // ≈ 0.1–0.16 rad/s² at the wrist at either K_v (measured).
