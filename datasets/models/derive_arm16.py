@@ -17,7 +17,7 @@ What it does:
   * keeps humerus, ulna, radius, hand as moving bodies (mass properties
     verbatim), proximal_row as a massless frame of the coupled wrist;
   * converts CoordinateLimitForce units (deg, N*m/deg) to SI;
-  * rewrites muscle paths: MovingPathPoints frozen at pro_sup = 0,
+  * rewrites muscle paths: MovingPathPoints kept moving (functions verbatim),
     ConditionalPathPoints handled per docs/model.md, ellipsoids -> cylinders or
     spheres, tori -> rings (a tendon through a hole), at most one wrap per
     segment, each cylinder with a fixed winding sense chosen at a reference
@@ -207,6 +207,29 @@ def simm_spline(xs, ys):
         return (ys[i] + h * (b[i] + h * (c[i] + h * d[i])), b[i] + h * (2 * c[i] + 3 * h * d[i]),
                 2 * c[i] + 6 * h * d[i])
     return f
+
+
+# The source's function types of a MovingPathPoint, as the model schema names them.
+MOVING_FUNCTION_TYPE = {"SimmSpline": "simm_spline", "PiecewiseLinearFunction": "piecewise_linear"}
+# A piecewise-linear function's inner knots are rounded over +-5 deg (C1): BIClong's
+# y(pro_sup) has a kink at 0 that would make its pro_sup moment arm step by
+# 1.1-1.3 mm (docs/model.md section 4); the rounding leaves the chords by <= 0.04 mm.
+KNOT_ROUNDING = round(math.radians(5.0), 9)
+
+
+def eval_rounded(fn, rounding, x):
+    """eval_function, with a piecewise-linear function's inner knots rounded
+    over +-rounding by the parabola tangent to both chords (as
+    pipeline/model/coordinate_function.h)."""
+    if fn["type"] == "PiecewiseLinearFunction" and rounding > 0:
+        xs, ys = fn["x"], fn["y"]
+        for i in range(1, len(xs) - 1):
+            if abs(x - xs[i]) < rounding:
+                s1 = (ys[i] - ys[i - 1]) / (xs[i] - xs[i - 1])
+                s2 = (ys[i + 1] - ys[i]) / (xs[i + 1] - xs[i])
+                e = x - xs[i] + rounding
+                return ys[i] + s1 * (x - xs[i]) + (s2 - s1) * e * e / (4 * rounding)
+    return eval_function(fn, x)
 
 
 def eval_function(fn, x):
@@ -496,9 +519,22 @@ def derive(ref_path):
             if p["type"] == "ConditionalPathPoint" and mname == "BRA":
                 continue  # replaced by the Elbow_BIC_BRD cylinder
             if p["type"] == "MovingPathPoint":
-                loc = [eval_function(p[k + "_location"], 0.0) for k in "xyz"]
+                # Kept moving (issue 11): x, y, z in the body as the source's functions of
+                # their coordinate; "location" is their value at 0 (the loader checks it).
+                coords = {p[k + "_coordinate"] for k in "xyz"}
+                assert len(coords) == 1, (mname, p["name"], coords)
                 name = p["name"] if p["name"] != "default" else mname + "-P9"
-                pts.append({"name": name, "body": p["body"], "location": loc})
+                functions = []
+                for k in "xyz":
+                    fn = p[k + "_location"]
+                    f = {"type": MOVING_FUNCTION_TYPE[fn["type"]], "x": list(fn["x"]), "y": list(fn["y"])}
+                    if fn["type"] == "PiecewiseLinearFunction" and len(fn["x"]) > 2:
+                        f["knot_rounding"] = KNOT_ROUNDING
+                    functions.append(f)
+                loc = [eval_rounded(p[k + "_location"], f.get("knot_rounding", 0.0), 0.0)
+                       for k, f in zip("xyz", functions)]
+                pts.append({"name": name, "body": p["body"], "location": loc,
+                            "moving": {"coordinate": coords.pop(), "functions": functions}})
                 continue
             pts.append({"name": p["name"], "body": p["body"], "location": p["location"]})
         wraps = []
@@ -582,7 +618,7 @@ def derive(ref_path):
         % tuple(("%g deg" % round(math.degrees(LOCKED[k]), 6)) if LOCKED[k] else "0"
                 for k in ("r_z", "shoulder_elv", "elv_angle")),
         "proximal_row is a massless frame of the coupled wrist mobilizer (2 dof)",
-        "MovingPathPoints frozen at pro_sup = 0",
+        "MovingPathPoints kept moving (their functions of pro_sup verbatim)",
         "BRA ConditionalPathPoints replaced by the Elbow_BIC_BRD cylinder; PT-P4 kept unconditionally",
         "ellipsoids -> cylinders (elongated) or spheres, except Elbow_PT_ECRL (geodesic ellipsoid wrap); tori -> rings (the tendon passes through the hole, radius outer - inner, and bends over its rim)",
         "at most one wrap per path segment; cylinders infinite with fixed winding sense",

@@ -96,7 +96,7 @@ class Arm::MuscleElement : public SimTK::Force::Custom::Implementation {
     c.X = arm_.Poses(s);
     // Once per evaluation, not once per muscle (the wrist kinematics are ~4 % of an evaluation).
     c.rates = arm_.ProximalRowRatesAt(s, c.X);
-    for (int i = 0; i < arm_.num_muscles(); ++i) arm_.paths_[i].Evaluate(c.X, &c.geometry[i]);
+    for (int i = 0; i < arm_.num_muscles(); ++i) arm_.paths_[i].Evaluate(c.X, s.getQ(), &c.geometry[i]);
   }
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SpatialVec>& body_forces, SimTK::Vector_<Vec3>&,
@@ -516,7 +516,11 @@ void Arm::ApplyTension(const FramePoses& X, const ProximalRowRates& rates, const
   load.fill(SpatialVec(Vec3(0), Vec3(0)));
   std::array<bool, 4> loaded{};
   double tau_dev = 0, tau_flex = 0;
-  const auto add = [&](ModelFrame frame, const Vec3& p_G, const Vec3& f_G) {
+  const auto add = [&](const PathNode& n, const Vec3& f_G) {
+    const ModelFrame frame = n.frame;
+    const Vec3& p_G = n.p_G;
+    // A moving point also does work through its own motion in its frame.
+    if (n.moving >= 0) mobility_forces[n.moving] += ~n.dp_dq_G * f_G;
     const int fr = static_cast<int>(frame);
     if (fr == 0) return;
     const int body = fr == 4 ? 2 : (fr == 5 ? 3 : fr - 1);
@@ -537,8 +541,8 @@ void Arm::ApplyTension(const FramePoses& X, const ProximalRowRates& rates, const
     const double len = d.norm();
     if (len < 1e-12) continue;
     const Vec3 f = (T / len) * d;  // pulls a towards b
-    add(a.frame, a.p_G, f);
-    add(b.frame, b.p_G, -f);
+    add(a, f);
+    add(b, -f);
   }
   for (int b = 0; b < 4; ++b)
     if (loaded[b]) body_forces[mobod_[b]] += load[b];
@@ -549,10 +553,11 @@ void Arm::ApplyTension(const FramePoses& X, const ProximalRowRates& rates, const
 }
 
 double Arm::PathSpeed(const FramePoses& X, const std::array<FrameVelocity, kNumModelFrames>& V,
-                      const PathGeometry& g) const {
+                      const SimTK::Vector& u, const PathGeometry& g) const {
   const auto vel = [&](const PathNode& n) {
     const int f = static_cast<int>(n.frame);
-    return V[f].v_origin + V[f].w % (n.p_G - X[f].p());
+    const Vec3 v = V[f].v_origin + V[f].w % (n.p_G - X[f].p());
+    return n.moving >= 0 ? v + n.dp_dq_G * u[n.moving] : v;
   };
   double speed = 0;
   for (size_t i = 0; i + 1 < g.nodes.size(); ++i) {
@@ -571,7 +576,7 @@ Eigen::VectorXd Arm::MuscleTendonLengths(const SimTK::State& s) const {
   system_->realize(s, SimTK::Stage::Position);
   const FramePoses X = Poses(s);
   Eigen::VectorXd l(num_muscles());
-  for (int i = 0; i < num_muscles(); ++i) l[i] = paths_[i].Evaluate(X).length;
+  for (int i = 0; i < num_muscles(); ++i) l[i] = paths_[i].Evaluate(X, s.getQ()).length;
   return l;
 }
 
@@ -580,13 +585,13 @@ Eigen::VectorXd Arm::MuscleTendonSpeeds(const SimTK::State& s) const {
   const FramePoses X = Poses(s);
   const auto V = Velocities(s);
   Eigen::VectorXd v(num_muscles());
-  for (int i = 0; i < num_muscles(); ++i) v[i] = PathSpeed(X, V, paths_[i].Evaluate(X));
+  for (int i = 0; i < num_muscles(); ++i) v[i] = PathSpeed(X, V, s.getU(), paths_[i].Evaluate(X, s.getQ()));
   return v;
 }
 
 PathGeometry Arm::MusclePathGeometry(const SimTK::State& s, int muscle) const {
   system_->realize(s, SimTK::Stage::Position);
-  return paths_.at(muscle).Evaluate(Poses(s));
+  return paths_.at(muscle).Evaluate(Poses(s), s.getQ());
 }
 
 Eigen::MatrixXd Arm::MomentArms(const SimTK::State& s) const {
@@ -599,7 +604,7 @@ Eigen::MatrixXd Arm::MomentArms(const SimTK::State& s) const {
   for (int i = 0; i < num_muscles(); ++i) {
     F.setToZero();
     mob.setToZero();
-    ApplyTension(s, X, paths_[i].Evaluate(X), 1.0, F, mob);
+    ApplyTension(s, X, paths_[i].Evaluate(X, s.getQ()), 1.0, F, mob);
     matter_->multiplyBySystemJacobianTranspose(s, F, tau);
     for (int k = 0; k < kNumArmDofs; ++k) R(i, k) = tau[k] + mob[k];
   }

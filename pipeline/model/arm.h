@@ -155,7 +155,8 @@ class Arm {
   // (ProximalRowRatesAt(s, X)); for loops over many paths.
   void ApplyTension(const FramePoses& X, const ProximalRowRates& rates, const PathGeometry& g, double T,
                     SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const;
-  double PathSpeed(const FramePoses& X, const std::array<FrameVelocity, kNumModelFrames>& V,
+  // u: the generalised speeds q̇ (moving path points move with theirs).
+  double PathSpeed(const FramePoses& X, const std::array<FrameVelocity, kNumModelFrames>& V, const SimTK::Vector& u,
                    const PathGeometry& g) const;
   const MusclePath& path(int i) const { return paths_[i]; }
 

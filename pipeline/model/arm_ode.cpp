@@ -131,7 +131,7 @@ void ArmOde::Jacobian(double t, const Eigen::VectorXd& y, const Eigen::VectorXd&
     SimTK::Vector_<SimTK::SpatialVec> F(nb);
     SimTK::Vector mob(kNq), tau;
     for (int i = 0; i < m_; ++i) {
-      const PathGeometry g = arm_.path(i).Evaluate(X);
+      const PathGeometry g = arm_.path(i).Evaluate(X, state_.getQ());
       lmt[i] = g.length;
       F.setToZero();
       mob.setToZero();

@@ -8,6 +8,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/json_config.h"
+#include "pipeline/model/coordinate_function.h"
 
 namespace msk {
 namespace {
@@ -62,6 +63,43 @@ Vec3d ReadUnit(const json& j, const std::string& file, const std::string& field)
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   if (std::abs(n - 1.0) > 1e-6) throw InputError(file, field, "expected a unit vector");
   return v;
+}
+
+// A moving path point's functions (the schema has checked the shape): knots
+// strictly increasing, as many values as knots, a body that moves, and the
+// point's `location` equal to the functions at q = 0 (derive_arm16.py writes
+// it so; a hand-edited file that changed one and not the other is refused).
+void ReadMovingPoint(const json& j, ModelFrame frame, const std::string& file, const std::string& field,
+                     PathPointSpec* pp) {
+  if (frame == ModelFrame::kGround)
+    throw InputError(file, field + "/moving", "a moving point needs a moving body (humerus, ulna, radius, proximal_row, hand)");
+  const std::string coordinate = j["coordinate"].get<std::string>();
+  for (int k = 0; k < kNumArmDofs; ++k)
+    if (coordinate == kArmCoordinateNames[k]) pp->moving_coordinate = k;
+  for (int a = 0; a < 3; ++a) {
+    const json& f = j["functions"][a];
+    const std::string ff = field + "/moving/functions/" + std::to_string(a);
+    CoordinateFunctionSpec& fs = pp->moving_functions[a];
+    fs.type = f["type"].get<std::string>() == "simm_spline" ? CoordinateFunctionType::kSimmSpline
+                                                            : CoordinateFunctionType::kPiecewiseLinear;
+    fs.x = f["x"].get<std::vector<double>>();
+    fs.y = f["y"].get<std::vector<double>>();
+    if (fs.y.size() != fs.x.size()) throw InputError(file, ff + "/y", "expected as many values as knots");
+    for (size_t i = 1; i < fs.x.size(); ++i)
+      if (!(fs.x[i] > fs.x[i - 1])) throw InputError(file, ff + "/x/" + std::to_string(i), "expected increasing knots");
+    if (f.contains("knot_rounding")) {
+      if (fs.type != CoordinateFunctionType::kPiecewiseLinear)
+        throw InputError(file, ff + "/knot_rounding", "only a piecewise_linear function has knots to round");
+      fs.knot_rounding = f["knot_rounding"].get<double>();
+      for (size_t i = 1; i < fs.x.size(); ++i)
+        if (!(2 * fs.knot_rounding < fs.x[i] - fs.x[i - 1]))
+          throw InputError(file, ff + "/knot_rounding", "expected less than half of every knot interval");
+    }
+    const double at_zero = CoordinateFunction(fs).Value(0.0);
+    if (std::abs(at_zero - pp->location[a]) > 1e-9)
+      throw InputError(file, field + "/location/" + std::to_string(a),
+                       "expected the moving point's function at q = 0 (" + std::to_string(at_zero) + ")");
+  }
 }
 
 }  // namespace
@@ -233,6 +271,7 @@ ModelSpec LoadModelSpec(const std::string& path) {
       const auto& where = frame_of.at(p["body"].get<std::string>());
       pp.frame = where.first;
       pp.location = Apply(where.second, ReadVec3(p["location"]));
+      if (p.contains("moving")) ReadMovingPoint(p["moving"], where.first, path, field + "/path/" + std::to_string(ms.path.size()), &pp);
       ms.path.push_back(pp);
     }
     int last_segment = -1;

@@ -89,10 +89,24 @@ struct WrapSurfaceSpec {
   Vec3d side{};         // ellipsoid: the source quadrant as a unit axis of its frame, 0 for "all" (wrap_ellipsoid.h)
 };
 
+// One coordinate function of a moving path point (coordinate_function.h):
+// knots x [rad] strictly increasing, values y [m], at least 2; a piecewise-
+// linear one may round its inner knots over ±knot_rounding [rad] (C¹).
+enum class CoordinateFunctionType { kSimmSpline, kPiecewiseLinear };
+struct CoordinateFunctionSpec {
+  CoordinateFunctionType type = CoordinateFunctionType::kPiecewiseLinear;
+  std::vector<double> x, y;
+  double knot_rounding = 0;
+};
+
 struct PathPointSpec {
   std::string name;
   ModelFrame frame = ModelFrame::kGround;
-  Vec3d location{};  // [m] in `frame`
+  Vec3d location{};  // [m] in `frame`; a moving point: its location at q_coordinate = 0
+  // A moving point (the source's MovingPathPoint): location in `frame` =
+  // (f_x(q_k), f_y(q_k), f_z(q_k)) with k = moving_coordinate (−1: fixed).
+  int moving_coordinate = -1;
+  std::array<CoordinateFunctionSpec, 3> moving_functions;
 };
 
 struct SegmentWrapSpec {

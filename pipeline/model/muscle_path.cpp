@@ -130,8 +130,12 @@ WrapResult WrapRing(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Tra
 }
 
 MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSpec>& surfaces) {
-  for (const auto& pt : muscle.path)
-    points_.push_back({pt.frame, SimTK::Vec3(pt.location[0], pt.location[1], pt.location[2])});
+  for (const auto& pt : muscle.path) {
+    Point p{pt.frame, SimTK::Vec3(pt.location[0], pt.location[1], pt.location[2]), pt.moving_coordinate, {}};
+    if (p.moving >= 0)
+      for (int a = 0; a < 3; ++a) p.f[a] = CoordinateFunction(pt.moving_functions[a]);
+    points_.push_back(p);
+  }
   MSK_DEMAND(points_.size() >= 2, "a muscle path needs at least two points");
   segment_wrap_.resize(points_.size() - 1);
   for (const auto& w : muscle.wraps) {
@@ -152,7 +156,7 @@ MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSp
     sw.sense = w.sense;
     sw.index = num_wraps_++;
     if (ws.type == WrapType::kEllipsoid && points_[w.segment].frame == ws.frame &&
-        points_[w.segment + 1].frame == ws.frame) {
+        points_[w.segment + 1].frame == ws.frame && points_[w.segment].moving < 0 && points_[w.segment + 1].moving < 0) {
       sw.fixed = true;
       sw.fixed_local = WrapEllipsoid(~sw.pose * points_[w.segment].location, ~sw.pose * points_[w.segment + 1].location,
                                      SimTK::Transform(), sw.semi_axes, sw.side);
@@ -160,13 +164,13 @@ MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSp
   }
 }
 
-PathGeometry MusclePath::Evaluate(const FramePoses& X) const {
+PathGeometry MusclePath::Evaluate(const FramePoses& X, const SimTK::Vector& q) const {
   PathGeometry g;
-  Evaluate(X, &g);
+  Evaluate(X, q, &g);
   return g;
 }
 
-void MusclePath::Evaluate(const FramePoses& X, PathGeometry* out) const {
+void MusclePath::Evaluate(const FramePoses& X, const SimTK::Vector& q, PathGeometry* out) const {
   PathGeometry& g = *out;
   g.length = 0;
   g.degenerate = false;
@@ -175,11 +179,22 @@ void MusclePath::Evaluate(const FramePoses& X, PathGeometry* out) const {
   g.wrap_angle.assign(num_wraps_, 0.0);
   g.nodes.reserve(points_.size() + 2 * num_wraps_);
   g.straight.reserve(points_.size() + 2 * num_wraps_);
-  const auto at = [&](size_t i) { return X[static_cast<int>(points_[i].frame)] * points_[i].location; };
-  SimTK::Vec3 prev = at(0);
-  g.nodes.push_back({points_[0].frame, prev});
+  // Path point i as a node: a moving point at (f_x, f_y, f_z)(q_k) in its frame,
+  // moving at R·(f_x', f_y', f_z')(q_k) per unit q_k.
+  const auto node = [&](size_t i) {
+    const Point& p = points_[i];
+    const SimTK::Transform& Xf = X[static_cast<int>(p.frame)];
+    if (p.moving < 0) return PathNode{p.frame, Xf * p.location};
+    const double qk = q[p.moving];
+    const SimTK::Vec3 loc(p.f[0].Value(qk), p.f[1].Value(qk), p.f[2].Value(qk));
+    const SimTK::Vec3 d(p.f[0].Derivative(qk), p.f[1].Derivative(qk), p.f[2].Derivative(qk));
+    return PathNode{p.frame, Xf * loc, p.moving, Xf.R() * d};
+  };
+  g.nodes.push_back(node(0));
+  SimTK::Vec3 prev = g.nodes.back().p_G;
   for (size_t i = 0; i + 1 < points_.size(); ++i) {
-    const SimTK::Vec3 next = at(i + 1);
+    const PathNode end = node(i + 1);
+    const SimTK::Vec3 next = end.p_G;
     const Wrap& w = segment_wrap_[i];
     WrapResult r;
     r.length = (next - prev).norm();
@@ -218,7 +233,7 @@ void MusclePath::Evaluate(const FramePoses& X, PathGeometry* out) const {
       g.wrap_angle[w.index] = r.angle;
     }
     g.straight.push_back(1);
-    g.nodes.push_back({points_[i + 1].frame, next});
+    g.nodes.push_back(end);
     g.length += r.length;
     prev = next;
   }

@@ -47,6 +47,7 @@
 #include <array>
 #include <vector>
 
+#include "pipeline/model/coordinate_function.h"
 #include "pipeline/model/model_spec.h"
 
 namespace msk {
@@ -75,6 +76,12 @@ WrapResult WrapRing(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Tra
 struct PathNode {
   ModelFrame frame = ModelFrame::kGround;
   SimTK::Vec3 p_G;  // [m]
+  // A moving path point: it moves in its frame with coordinate `moving`
+  // (−1: fixed in its frame), at dp_dq_G [m/rad] (in ground) per unit of it.
+  // Tension then adds the generalised force f·dp_dq_G on that coordinate, and
+  // the point's lengthening speed dp_dq_G·q̇ (virtual work stays −∂l/∂q).
+  int moving = -1;
+  SimTK::Vec3 dp_dq_G{0};
 };
 
 struct PathGeometry {
@@ -88,13 +95,20 @@ struct PathGeometry {
 class MusclePath {
  public:
   MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSpec>& surfaces);
-  PathGeometry Evaluate(const FramePoses& poses) const;
+  // The path at the frames' poses and the coordinates q (the arm's 5, order
+  // kArmCoordinateNames; only moving points read them).
+  PathGeometry Evaluate(const FramePoses& poses, const SimTK::Vector& q) const;
   // The same into *g, reusing its buffers (no allocation once they have grown:
   // the muscle force element evaluates 16 paths per realisation).
-  void Evaluate(const FramePoses& poses, PathGeometry* g) const;
+  void Evaluate(const FramePoses& poses, const SimTK::Vector& q, PathGeometry* g) const;
 
  private:
-  struct Point { ModelFrame frame; SimTK::Vec3 location; };
+  struct Point {
+    ModelFrame frame;
+    SimTK::Vec3 location;             // fixed point; a moving point's at q = 0
+    int moving = -1;                  // coordinate of a moving point
+    std::array<CoordinateFunction, 3> f;  // its x, y, z in `frame`
+  };
   struct Wrap { bool present = false; WrapType type = WrapType::kCylinder; ModelFrame frame = ModelFrame::kGround;
                 SimTK::Transform pose; double radius = 0, tube_radius = 0;
                 SimTK::Vec3 semi_axes, side; int sense = 1; int index = -1;

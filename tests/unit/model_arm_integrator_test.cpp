@@ -1,7 +1,8 @@
 // ArmIntegrator's default ESDIRK (pipeline/model/arm_integrator.h) against an
 // independent integrator: the whole arm from the insertion posture through
 // the first impact on the bore wall and 0.3 s of sliding, compared with
-// CPodes at accuracy 1e-6 (itself within 0.01 µm of ESDIRK at 1e-9); energy
+// CPodes at accuracy 1e-8 (within 0.001 µm of ESDIRK at 1e-9; at 1e-6 CPodes was
+// 0.01 µm off until the moving path points, 0.33 µm with them); energy
 // conservation with the dissipative forces off; edits take effect.
 #include <gtest/gtest.h>
 
@@ -52,14 +53,14 @@ double AngleDifference(const PegPose& a, const PegPose& b) {
 TEST(ArmIntegrator, EsdirkAgreesWithCPodesThroughImpactAndSliding) {
   IntegratorOptions cpodes;
   cpodes.method = IntegratorOptions::Method::kCPodes;
-  cpodes.accuracy = 1e-6;
+  cpodes.accuracy = 1e-8;
   IntegratorOptions tight;  // ESDIRK
   tight.accuracy = 1e-5;
   long r_default = 0, r_cpodes = 0;
   const PegPose ref = RunTicks(cpodes, 0.3, &r_cpodes);
   const PegPose def = RunTicks(IntegratorOptions{}, 0.3, &r_default);
   const PegPose fine = RunTicks(tight, 0.3);
-  std::printf("default ESDIRK %ld realisations, CPodes 1e-6 %ld; default vs CPodes: %.3f um, %.5f deg; "
+  std::printf("default ESDIRK %ld realisations, CPodes 1e-8 %ld; default vs CPodes: %.3f um, %.5f deg; "
               "ESDIRK 1e-5 vs CPodes: %.4f um\n",
               r_default, r_cpodes, 1e6 * PositionDifference(def, ref), AngleDifference(def, ref) / kDeg,
               1e6 * PositionDifference(fine, ref));
@@ -67,7 +68,7 @@ TEST(ArmIntegrator, EsdirkAgreesWithCPodesThroughImpactAndSliding) {
   EXPECT_LT(PositionDifference(def, ref), 1e-6);
   EXPECT_LT(AngleDifference(def, ref), 0.01 * kDeg);
   // ...and ESDIRK converges to the same solution as CPodes (an independent
-  // method and Jacobian): ESDIRK at 1e-5 and CPodes at 1e-6 agree to 0.05 µm.
+  // method and Jacobian): ESDIRK at 1e-5 and CPodes at 1e-8 agree to 0.05 µm.
   EXPECT_LT(PositionDifference(fine, ref), 5e-8);
   EXPECT_LT(AngleDifference(fine, ref), 1e-4 * kDeg);
   // The peg has slid ~7 mm down the bore (from 30 mm deep): the comparison is

@@ -41,16 +41,14 @@ const Ranges kTrials = {"trials", {-42.31, 19.82, -52.13, -6.00, -35.91}, {6.87,
 struct Exception { const Ranges* ranges; const char* muscle; const char* coordinate; double bound; const char* reason; };
 const char kEcuTorus[] =
     "ECU in wrist extension at large ulnar deviation (flexion -36 deg, deviation 25 deg): the flexion arm is up "
-    "to 6.4 mm and the deviation arm 4.7 mm above the source. Not the retinaculum's model: with the tendon held "
-    "at the torus centre (a via point) they were 5.3 / 4.9 mm, with the rim of the hole 6.4 / 4.7, with the "
-    "tube's rounding (a cylinder on the binding cross-section) 5.6 / 4.8 mm; elsewhere ECU is within 2 mm";
-const char kPtLowElbow[] =
-    "PT about pro_sup at elbow 20-27 deg (the trials' lower elbow range): 2.1-2.2 mm (22 %) above the source; "
-    "the PT wrap over Elbow_PT_ECRL is active there, and a geodesic is not OpenSim's planar fan path";
+    "to 6.4 mm and the deviation arm 4.7 mm above the regression. The source's own path: OpenSim's WrapTorus "
+    "construction on the source's ECU points is as far off there (EcuFollowsTheSourcesOwnTorusConstruction, "
+    "TheEcuExceptionIsTheSourcesOwnGap); so are a straight P5-P6 and the tendon held at the torus centre. "
+    "The regression was fitted to the Holzbaur 2005 model, whose ECU path the MoBL-ARMS file does not reproduce "
+    "here; elsewhere ECU is within 2 mm";
 const Exception kExceptions[] = {
     {&kTrials, "ECU", "flexion", 0.0065, kEcuTorus},
     {&kTrials, "ECU", "deviation", 0.0050, kEcuTorus},
-    {&kTrials, "PT", "pro_sup", 0.0025, kPtLowElbow},
 };
 
 struct Entry {
@@ -272,6 +270,235 @@ TEST(MomentArmReference, HalfAngleReadingOfTheWristTerms) {
     Vector5d q0 = q;
     q0[4] = 0;
     EXPECT_DOUBLE_EQ(Evaluate(e, q0), Evaluate(e, q0, 1.0));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// The ECU exception against the source's own path. The source (MoBL-ARMS)
+// wraps ECU's last segment (ECU-P5 on the radius → ECU-P6 on the hand) over
+// the WrapTorus "ECU"; this is an independent implementation of the
+// construction OpenSim 4 uses for a WrapTorus (docs/model.md §9):
+//   1. c = the point of the centre-line circle (radius R, z = 0 of the torus
+//      frame) closest to the infinite line P–S;
+//   2. a cylinder of the tube radius r whose axis is the circle's tangent at c,
+//      in the frame x = −c/|c| (towards the torus axis), y = −z_torus, z = x × y;
+//   3. no wrap if P or S lies within r of that axis, or if an end lies on the
+//      hole side (x > 0) and the segment misses the cylinder without crossing
+//      from one side to the other;
+//   4. otherwise the geodesic round the side of the cylinder that faces the
+//      torus axis (its +x quadrant, the tendon through the hole):
+//        l = √((t₁ + rφ + t₂)² + Δz²),  t_i = √(ρ_i² − r²).
+// msk's ring (the hole's rim, no tube) differs from it by the tube's rounding
+// only; the point of the test is that this construction, on the source's own
+// points, leaves the regression where msk does: the ECU gap is the source's.
+struct TorusConstruction {
+  double R = 0, r = 0;
+};
+
+// Step 1: minimise d(u)² = ρ(u)² + z(u)² + R² − 2Rρ(u) along X(u) = P + u·n
+// (scan, then bisection on the derivative to the last bit: the length depends
+// on c to first order).
+SimTK::Vec3 ClosestCirclePoint(const SimTK::Vec3& P, const SimTK::Vec3& S, double R) {
+  const SimTK::Vec3 n = (S - P) / (S - P).norm();
+  const double L = (S - P).norm();
+  auto at = [&](double u) { return P + u * n; };
+  auto d2 = [&](double u) {
+    const SimTK::Vec3 x = at(u);
+    const double rho = std::hypot(x[0], x[1]);
+    return rho * rho + x[2] * x[2] + R * R - 2 * R * rho;
+  };
+  auto dd2 = [&](double u) {
+    const SimTK::Vec3 x = at(u);
+    const double rho = std::hypot(x[0], x[1]);
+    return 2 * SimTK::dot(x, n) - 2 * R * (x[0] * n[0] + x[1] * n[1]) / rho;
+  };
+  const int kScan = 600;
+  double best_u = -L, best = d2(-L);
+  for (int i = 1; i <= kScan; ++i) {
+    const double u = -L + 3 * L * i / kScan;
+    if (d2(u) < best) best = d2(u), best_u = u;
+  }
+  double lo = best_u - 3 * L / kScan, hi = best_u + 3 * L / kScan;
+  for (int it = 0; it < 200 && hi - lo > 0; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (dd2(mid) > 0 ? hi : lo) = mid;
+  }
+  const SimTK::Vec3 x = at(0.5 * (lo + hi));
+  const double rho = std::hypot(x[0], x[1]);
+  return SimTK::Vec3(x[0] * R / rho, x[1] * R / rho, 0);
+}
+
+// Steps 2–4: the length P → S [m], points in the torus frame.
+double SourceTorusLength(const SimTK::Vec3& P, const SimTK::Vec3& S, const TorusConstruction& t) {
+  const SimTK::Vec3 c = ClosestCirclePoint(P, S, t.R);
+  const SimTK::Vec3 ex = -c / c.norm(), ey(0, 0, -1), ez = SimTK::cross(ex, ey);
+  auto local = [&](const SimTK::Vec3& x) {
+    const SimTK::Vec3 d = x - c;
+    return SimTK::Vec3(SimTK::dot(d, ex), SimTK::dot(d, ey), SimTK::dot(d, ez));
+  };
+  const SimTK::Vec3 p = local(P), s = local(S);
+  const double straight = (S - P).norm();
+  const double rho1 = std::hypot(p[0], p[1]), rho2 = std::hypot(s[0], s[1]);
+  if (rho1 < t.r || rho2 < t.r) return straight;
+  if (p[0] > 0 || s[0] > 0) {
+    const SimTK::Vec3 d = s - p;
+    const double u = -(p[0] * d[0] + p[1] * d[1]) / (d[0] * d[0] + d[1] * d[1]);
+    const SimTK::Vec3 near = p + u * d;
+    const bool cuts = std::hypot(near[0], near[1]) < t.r && u > 0 && u < 1;
+    const bool crosses = (p[0] > 0) != (s[0] > 0) && near[0] <= 0;
+    if (!cuts && !crosses) return straight;
+  }
+  const double th1 = std::atan2(p[1], p[0]), th2 = std::atan2(s[1], s[0]);
+  const double a1 = std::acos(t.r / rho1), a2 = std::acos(t.r / rho2);
+  const double t1 = std::sqrt(rho1 * rho1 - t.r * t.r), t2 = std::sqrt(rho2 * rho2 - t.r * t.r);
+  auto wrap = [](double a) { return a - 2 * SimTK::Pi * std::floor(a / (2 * SimTK::Pi)); };
+  double best = -1;
+  bool best_covers = false;
+  for (const double sense : {1.0, -1.0}) {
+    const double start = th1 + sense * a1, end = th2 - sense * a2;
+    const double phi = wrap((end - start) * sense);
+    const bool covers = wrap(-start * sense) <= phi;  // the arc passes x > 0 (angle 0)
+    const double lp = t1 + t.r * phi + t2;
+    const double l = std::sqrt(lp * lp + (s[2] - p[2]) * (s[2] - p[2]));
+    if (best < 0 || (covers && !best_covers) || (covers == best_covers && l < best)) best = l, best_covers = covers;
+  }
+  return best;
+}
+
+struct SourceEcu {
+  int muscle = 0;
+  SimTK::Vec3 p5_in_radius, p6_in_hand;
+  SimTK::Transform torus_in_radius;
+  TorusConstruction torus;
+};
+
+SourceEcu LoadSourceEcu() {
+  const ModelSpec spec = LoadModelSpec(DefaultModelPath());
+  SourceEcu e;
+  e.muscle = MuscleIndex("ECU");
+  const MuscleSpec& m = spec.muscles[e.muscle];
+  EXPECT_EQ(m.path.size(), 6u);
+  EXPECT_EQ(m.path[4].name, "ECU-P5");
+  EXPECT_EQ(m.path[5].name, "ECU-P6");
+  EXPECT_EQ(m.path[4].frame, ModelFrame::kRadius);
+  EXPECT_EQ(m.path[5].frame, ModelFrame::kHand);
+  auto v = [](const Vec3d& a) { return SimTK::Vec3(a[0], a[1], a[2]); };
+  e.p5_in_radius = v(m.path[4].location);
+  e.p6_in_hand = v(m.path[5].location);
+  EXPECT_EQ(m.wraps.size(), 1u);
+  EXPECT_EQ(m.wraps[0].segment, 4);
+  const WrapSurfaceSpec& w = spec.wrap_surfaces[m.wraps[0].surface];
+  EXPECT_EQ(w.type, WrapType::kTorus);
+  EXPECT_EQ(w.frame, ModelFrame::kRadius);
+  SimTK::Mat33 R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R[i][j] = w.pose.rotation[i][j];
+  e.torus_in_radius = SimTK::Transform(SimTK::Rotation(R, true), v(w.pose.origin));
+  e.torus = {w.radius, w.tube_radius};
+  return e;
+}
+
+// The source's ECU wrist moment arms (deviation, flexion) [m] at q: −∂l/∂q of
+// the last segment (the only one the wrist moves), central differences.
+std::array<double, 2> SourceEcuWristArms(const Arm& arm, SimTK::State& s, const SourceEcu& e, const Vector5d& q) {
+  auto length = [&](const Vector5d& qq) {
+    arm.SetQ(s, qq);
+    arm.system().realize(s, SimTK::Stage::Position);
+    const FramePoses X = arm.Poses(s);
+    const SimTK::Transform X_GT = X[static_cast<int>(ModelFrame::kRadius)] * e.torus_in_radius;
+    const SimTK::Vec3 P = ~X_GT * (X[static_cast<int>(ModelFrame::kRadius)] * e.p5_in_radius);
+    const SimTK::Vec3 S = ~X_GT * (X[static_cast<int>(ModelFrame::kHand)] * e.p6_in_hand);
+    return SourceTorusLength(P, S, e.torus);
+  };
+  std::array<double, 2> r{};
+  const double h = 1e-5;
+  for (int k = 0; k < 2; ++k) {
+    Vector5d qp = q, qm = q;
+    qp[3 + k] += h;
+    qm[3 + k] -= h;
+    r[k] = -(length(qp) - length(qm)) / (2 * h);
+  }
+  arm.SetQ(s, q);
+  return r;
+}
+
+const Entry& FindEntry(const std::string& muscle, const std::string& coordinate) {
+  for (const auto& e : LoadReference().entries)
+    if (e.muscle == muscle && e.coordinate == coordinate) return e;
+  ADD_FAILURE() << "no reference entry " << muscle << " " << coordinate;
+  return LoadReference().entries.front();
+}
+
+// A 7 × 9 grid of the trials' wrist ranges (the other coordinates at the task
+// posture: the last segment does not see them).
+std::vector<Vector5d> TrialWristGrid() {
+  std::vector<Vector5d> out;
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 9; ++j) {
+      Vector5d q;
+      q << -43 * kDeg, 35 * kDeg, 28 * kDeg, 0, 0;
+      q[3] = (kTrials.lo[3] + i * (kTrials.hi[3] - kTrials.lo[3]) / 6) * kDeg;
+      q[4] = (kTrials.lo[4] + j * (kTrials.hi[4] - kTrials.lo[4]) / 8) * kDeg;
+      out.push_back(q);
+    }
+  return out;
+}
+
+TEST(MomentArmReference, EcuFollowsTheSourcesOwnTorusConstruction) {
+  // msk's ECU wrist arms against the source's construction (above) over the
+  // trials' wrist ranges: within max(20 %, 2 mm), the reference test's
+  // tolerance. (The ring leaves out the tube's rounding: 1.1–1.4 mm at worst,
+  // in extension.)
+  const Arm& arm = DefaultArm();
+  SimTK::State s = arm.DefaultState();
+  const SourceEcu e = LoadSourceEcu();
+  double worst[2] = {0, 0};
+  for (const Vector5d& q : TrialWristGrid()) {
+    const std::array<double, 2> src = SourceEcuWristArms(arm, s, e, q);
+    arm.SetQ(s, q);
+    const Eigen::MatrixXd R = arm.MomentArms(s);
+    for (int k = 0; k < 2; ++k) {
+      const double ours = R(e.muscle, 3 + k), diff = std::abs(ours - src[k]);
+      EXPECT_LE(diff, std::max(0.2 * std::abs(src[k]), 0.002))
+          << "ECU about " << kArmCoordinateNames[3 + k] << " at q = " << (q / kDeg).transpose() << " deg: msk "
+          << ours * 1000 << " mm, source construction " << src[k] * 1000 << " mm";
+      worst[k] = std::max(worst[k], diff);
+    }
+  }
+  std::printf("ECU, worst |msk - source's torus construction| [mm]: deviation %.2f, flexion %.2f\n",
+              worst[0] * 1000, worst[1] * 1000);
+}
+
+TEST(MomentArmReference, TheEcuExceptionIsTheSourcesOwnGap) {
+  // Where msk's ECU is furthest from the regression (the exception's worst
+  // point on the grid), the source's construction on the source's points is
+  // outside the regression's tolerance as well, by most of msk's gap: the
+  // regression (of the Holzbaur 2005 model) does not describe the path of
+  // the source file there. Its two ECU wrist curves are consistent with one
+  // length function (docs/model.md §9), so this is not a fitting artefact.
+  const Arm& arm = DefaultArm();
+  SimTK::State s = arm.DefaultState();
+  const SourceEcu e = LoadSourceEcu();
+  for (int k = 0; k < 2; ++k) {
+    const Entry& ref = FindEntry("ECU", kArmCoordinateNames[3 + k]);
+    double worst = -1;
+    Vector5d at;
+    for (const Vector5d& q : TrialWristGrid()) {
+      arm.SetQ(s, q);
+      const double gap = std::abs(arm.MomentArms(s)(e.muscle, 3 + k) - Evaluate(ref, q));
+      if (gap > worst) worst = gap, at = q;
+    }
+    const double src = SourceEcuWristArms(arm, s, e, at)[k], r = Evaluate(ref, at);
+    arm.SetQ(s, at);
+    const double ours = arm.MomentArms(s)(e.muscle, 3 + k);
+    const double tol = std::max(0.2 * std::abs(r), 0.002);
+    EXPECT_GT(worst, tol) << "ECU about " << kArmCoordinateNames[3 + k] << " is within tolerance: drop the exception";
+    EXPECT_GT(std::abs(src - r), tol) << "the source's construction meets the regression at q = "
+                                      << (at / kDeg).transpose() << " deg: the gap would be msk's";
+    EXPECT_GT(std::abs(src - r), 0.7 * worst);
+    std::printf("ECU about %s at q = (%.1f, %.1f) deg: regression %.1f mm, msk %.1f mm, source construction %.1f mm\n",
+                kArmCoordinateNames[3 + k], at[3] / kDeg, at[4] / kDeg, r * 1000, ours * 1000, src * 1000);
   }
 }
 

@@ -120,6 +120,33 @@ TEST(ModelSpec, RejectsBadFilesNamingTheField) {
   j = Shipped();
   j["wrap_surfaces"][c]["tube_radius"] = 0.001;
   ExpectRejected(j, "tube_on_a_cylinder", "/wrap_surfaces/" + std::to_string(c) + "/tube_radius");
+  // Moving path points (the source's MovingPathPoints, issue 11): PT-P3.
+  size_t pt = 0;
+  while (pt < j["muscles"].size() && j["muscles"][pt]["name"] != "PT") ++pt;
+  ASSERT_LT(pt, j["muscles"].size());
+  const std::string p3 = "/muscles/" + std::to_string(pt) + "/path/2";
+  j = Shipped();
+  ASSERT_TRUE(j["muscles"][pt]["path"][2].contains("moving"));
+  j["muscles"][pt]["path"][2]["moving"]["functions"][1]["y"] = {-0.06};
+  ExpectRejected(j, "moving_too_few_values", p3 + "/moving/functions/1/y");
+  j = Shipped();
+  j["muscles"][pt]["path"][2]["moving"]["functions"][1]["y"].push_back(-0.07);
+  ExpectRejected(j, "moving_values_not_knots", p3 + "/moving/functions/1/y");
+  j = Shipped();
+  j["muscles"][pt]["path"][2]["moving"]["functions"][0]["x"] = {1.5708, -1.5708};
+  ExpectRejected(j, "moving_knots_decreasing", p3 + "/moving/functions/0/x/1");
+  j = Shipped();
+  j["muscles"][pt]["path"][2]["moving"]["functions"][2]["type"] = "akima";
+  ExpectRejected(j, "moving_unknown_function", p3 + "/moving/functions/2/type");
+  j = Shipped();
+  j["muscles"][pt]["path"][2]["moving"]["coordinate"] = "r_z";
+  ExpectRejected(j, "moving_unknown_coordinate", p3 + "/moving/coordinate");
+  j = Shipped();
+  j["muscles"][pt]["path"][2]["location"][0] = 0.02;
+  ExpectRejected(j, "moving_location_not_at_zero", p3 + "/location/0");
+  j = Shipped();
+  j["muscles"][pt]["path"][2]["body"] = "thorax";
+  ExpectRejected(j, "moving_on_a_fixed_body", p3 + "/moving");
 }
 
 TEST(ModelSpec, EllipsoidQuadrantAndShorterSideCylinder) {
