@@ -5,6 +5,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/model/coupled_wrist.h"
+#include "pipeline/model/spec_to_simbody.h"
 
 namespace msk {
 namespace {
@@ -14,14 +15,6 @@ using SimTK::SpatialVec;
 using SimTK::Transform;
 using SimTK::Vec3;
 
-Vec3 ToVec3(const Vec3d& v) { return Vec3(v[0], v[1], v[2]); }
-Rotation ToRotation(const Mat3d& m) {
-  SimTK::Mat33 R;
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) R(i, k) = m[i][k];
-  return Rotation(R, true);
-}
-Transform ToTransform(const FrameTransform& f) { return Transform(ToRotation(f.rotation), ToVec3(f.origin)); }
 SimTK::Inertia ToInertia(const std::array<double, 6>& i) { return SimTK::Inertia(i[0], i[1], i[2], i[3], i[4], i[5]); }
 
 // Mass properties about the body origin from mass, centroid and central inertia.

@@ -3,9 +3,10 @@
 #include <atomic>
 #include <cstring>
 
+#include "pipeline/model/spec_to_simbody.h"
+
 namespace msk {
 namespace {
-SimTK::Vec3 ToVec3(const Vec3d& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
 SimTK::Rotation AxisRotation(double angle, const SimTK::UnitVec3& axis) { return SimTK::Rotation(angle, axis); }
 
 unsigned long NextId() {

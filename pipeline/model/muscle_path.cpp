@@ -5,6 +5,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/units.h"
+#include "pipeline/model/spec_to_simbody.h"
 #include "pipeline/model/wrap_ellipsoid.h"
 
 namespace msk {
@@ -131,7 +132,7 @@ WrapResult WrapRing(const SimTK::Vec3& P, const SimTK::Vec3& S, const SimTK::Tra
 
 MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSpec>& surfaces) {
   for (const auto& pt : muscle.path) {
-    Point p{pt.frame, SimTK::Vec3(pt.location[0], pt.location[1], pt.location[2]), pt.moving_coordinate, {}};
+    Point p{pt.frame, ToVec3(pt.location), pt.moving_coordinate, {}};
     if (p.moving >= 0)
       for (int a = 0; a < 3; ++a) p.f[a] = CoordinateFunction(pt.moving_functions[a]);
     points_.push_back(p);
@@ -144,15 +145,11 @@ MusclePath::MusclePath(const MuscleSpec& muscle, const std::vector<WrapSurfaceSp
     sw.present = true;
     sw.type = ws.type;
     sw.frame = ws.frame;
-    SimTK::Mat33 R;
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) R(i, k) = ws.pose.rotation[i][k];
-    sw.pose = SimTK::Transform(SimTK::Rotation(R, true),
-                               SimTK::Vec3(ws.pose.origin[0], ws.pose.origin[1], ws.pose.origin[2]));
+    sw.pose = ToTransform(ws.pose);
     sw.radius = ws.radius;
     sw.tube_radius = ws.tube_radius;
-    sw.semi_axes = SimTK::Vec3(ws.semi_axes[0], ws.semi_axes[1], ws.semi_axes[2]);
-    sw.side = SimTK::Vec3(ws.side[0], ws.side[1], ws.side[2]);
+    sw.semi_axes = ToVec3(ws.semi_axes);
+    sw.side = ToVec3(ws.side);
     sw.sense = w.sense;
     sw.index = num_wraps_++;
     if (ws.type == WrapType::kEllipsoid && points_[w.segment].frame == ws.frame &&

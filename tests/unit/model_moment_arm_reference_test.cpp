@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/model/arm.h"
+#include "pipeline/model/spec_to_simbody.h"
 
 namespace msk {
 namespace {
@@ -383,18 +384,14 @@ SourceEcu LoadSourceEcu() {
   EXPECT_EQ(m.path[5].name, "ECU-P6");
   EXPECT_EQ(m.path[4].frame, ModelFrame::kRadius);
   EXPECT_EQ(m.path[5].frame, ModelFrame::kHand);
-  auto v = [](const Vec3d& a) { return SimTK::Vec3(a[0], a[1], a[2]); };
-  e.p5_in_radius = v(m.path[4].location);
-  e.p6_in_hand = v(m.path[5].location);
+  e.p5_in_radius = ToVec3(m.path[4].location);
+  e.p6_in_hand = ToVec3(m.path[5].location);
   EXPECT_EQ(m.wraps.size(), 1u);
   EXPECT_EQ(m.wraps[0].segment, 4);
   const WrapSurfaceSpec& w = spec.wrap_surfaces[m.wraps[0].surface];
   EXPECT_EQ(w.type, WrapType::kTorus);
   EXPECT_EQ(w.frame, ModelFrame::kRadius);
-  SimTK::Mat33 R;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) R[i][j] = w.pose.rotation[i][j];
-  e.torus_in_radius = SimTK::Transform(SimTK::Rotation(R, true), v(w.pose.origin));
+  e.torus_in_radius = ToTransform(w.pose);
   e.torus = {w.radius, w.tube_radius};
   return e;
 }

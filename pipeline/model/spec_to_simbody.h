@@ -1,0 +1,23 @@
+// The model spec's plain arrays (model_spec.h) as Simbody types: one conversion
+// for the arm, the wrist, the muscle paths and the tests.
+#pragma once
+
+#include "pipeline/model/simbody_guard.h"
+
+#include "pipeline/model/model_spec.h"
+
+namespace msk {
+
+inline SimTK::Vec3 ToVec3(const Vec3d& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
+
+inline SimTK::Rotation ToRotation(const Mat3d& m) {
+  SimTK::Mat33 R;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) R(i, k) = m[i][k];
+  return SimTK::Rotation(R, true);
+}
+
+// p_parent = rotation · p_child + origin (FrameTransform's convention).
+inline SimTK::Transform ToTransform(const FrameTransform& f) { return SimTK::Transform(ToRotation(f.rotation), ToVec3(f.origin)); }
+
+}  // namespace msk
