@@ -210,6 +210,7 @@ sanitize: deps
 
 # Benchmarks (Google Benchmark binaries in $(BUILD)/bench, plus scripts).
 bench: build
+	cmake --build $(BUILD) --target benchmarks
 	@for b in $(BUILD)/bench/*_bench; do [ -x $$b ] && { echo "== $$b"; $$b --benchmark_min_time=0.5 || exit 1; }; done; true
 	@for s in bench/*.sh; do [ -x $$s ] && { echo "== $$s"; BUILD=$(BUILD) $$s || exit 1; }; done; true
 

@@ -19,12 +19,11 @@
 #include <map>
 #include <random>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/arm_integrator.h"
 
 namespace msk {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180;
 
 const Arm& TheArm() {
   static const Arm arm(LoadModelSpec(DefaultModelPath()));
@@ -38,7 +37,7 @@ SimTK::State Initial(int c) {
   SimTK::State s = arm.DefaultState();
   if (c == 4) {
     Vector5d q;
-    q << -42.3 * kDeg, 34.9 * kDeg, 26.2 * kDeg, -3.5 * kDeg, 45.6 * kDeg;
+    q << -42.3 * kRadPerDeg, 34.9 * kRadPerDeg, 26.2 * kRadPerDeg, -3.5 * kRadPerDeg, 45.6 * kRadPerDeg;
     arm.SetQ(s, q);
   }
   const double u = c == 2 ? 0.3 : 0.05;
@@ -108,7 +107,7 @@ void BM_Accuracy(benchmark::State& bs) {
   bs.counters["dpos_um"] = 1e6 * std::max({std::abs(p.x - ref.x), std::abs(p.y - ref.y), std::abs(p.z - ref.z)});
   bs.counters["dangle_deg"] =
       std::max({std::abs(p.theta_x - ref.theta_x), std::abs(p.theta_y - ref.theta_y),
-                std::abs(p.theta_z - ref.theta_z)}) / kDeg;
+                std::abs(p.theta_z - ref.theta_z)}) / kRadPerDeg;
   bs.counters["realizations_per_sim_s"] = o.realizations / Duration(c);
   bs.counters["rtf_cpu"] = Duration(c) / o.cpu;
   static const char* names[] = {"in contact", "with impact", "u = 0.3", "random u", "paper start"};

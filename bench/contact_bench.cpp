@@ -6,12 +6,11 @@
 
 #include <cmath>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/contact_check.h"
 #include "pipeline/model/peg_hole_contact_points.h"
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180;
 
 // One contact detection at the analytic three-point pose of a 17.3 deg tilt,
 // 1 um lower (three contacts, the edge-edge Newton solves included).
@@ -19,7 +18,7 @@ void BM_FindContactsThreePoint(benchmark::State& st) {
   msk::PegHoleGeometry g;
   msk::ContactParameters p;
   msk::PegPose pose;
-  pose.theta_x = 17.3 * kDeg;
+  pose.theta_x = 17.3 * msk::kRadPerDeg;
   const Eigen::Matrix3d R = msk::RotationFromPose(pose);
   Eigen::Vector3d pos = msk::AnalyticThreePointContact(g, pose.theta_x, 0).position;
   pos.z() -= 1e-6;
@@ -40,7 +39,7 @@ void Settle(benchmark::State& st, double x, double y) {
   msk::PegHoleGeometry g;
   msk::ContactParameters p;
   msk::ContactCheckOptions o;
-  o.theta_x = 17.3 * kDeg;
+  o.theta_x = 17.3 * msk::kRadPerDeg;
   o.x = x;
   o.y = y;
   msk::ContactCheckResult r;
@@ -61,7 +60,7 @@ void BM_HoldInContact2s(benchmark::State& st) {
   msk::PegHoleGeometry g;
   msk::ContactParameters p;
   msk::ContactCheckOptions o;
-  o.theta_x = 17.3 * kDeg;
+  o.theta_x = 17.3 * msk::kRadPerDeg;
   o.max_time = 2.0;
   o.check_interval = 0.01;
   o.rest_duration = 10;  // never stop early

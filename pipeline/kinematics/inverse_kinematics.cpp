@@ -10,12 +10,12 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/require.h"
+#include "pipeline/core/units.h"
 #include "pipeline/kinematics/trajectory_derivatives.h"
 
 namespace msk {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
 
 double WrapAngle(double a) { return std::remainder(a, kTwoPi); }
 

@@ -11,7 +11,6 @@
 namespace msk {
 namespace {
 
-constexpr double kTwoPi = 2.0 * kPi;
 
 double Cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 

@@ -9,7 +9,6 @@
 namespace msk {
 namespace {
 
-constexpr double kTwoPi = 2 * kPi;
 // Samples used only to bracket the (at most four) extrema of a smooth
 // trigonometric function along a circle; the extremum itself is then found to
 // machine precision, so results do not depend on this number.

@@ -1,5 +1,6 @@
 #include "pipeline/synergy/nnmf_solver.h"
 
+#include "pipeline/synergy/nnmf_h_pass.h"
 #include "pipeline/synergy/random.h"
 #include "pipeline/synergy/sparseness.h"
 #include "pipeline/synergy/vaf.h"
@@ -57,114 +58,10 @@ constexpr int kGramWindow = 10;
 constexpr int kGramMaxInner = 1000;
 constexpr double kGramPassBudget = 20.0;
 
-enum class HKernel { kMultiplicative, kHals };
-
-// Statistics of H that every W update and f need: AHt = A Hᵀ (m×l), HHt = H Hᵀ (l×l).
-struct Stats {
-  MatrixXd AHt, HHt;
-};
-
 // f(W, H) = ‖A‖² − 2⟨W, AHᵀ⟩ + ⟨WᵀW, HHᵀ⟩: O(m l²) instead of O(m l n).
 double GramObjective(double a2, const MatrixXd& W, const Stats& s) {
   const MatrixXd G = W.transpose() * W;
   return a2 - 2.0 * W.cwiseProduct(s.AHt).sum() + G.cwiseProduct(s.HHt).sum();
-}
-
-// Start of an H update extrapolated from the previous iterate:
-// H_start = max(0, H + β(H − H_prev)), with H_true = Ht·diag(scale) as below.
-struct Extrapolation {
-  double beta = 0.0;                     // 0: start from H itself
-  const MatrixXd* Ht_prev = nullptr;     // n×l
-  const VectorXd* prev_scale = nullptr;  // l
-};
-
-// One pass over A, block by block of columns: updates every column h_j of H
-// given W (independent l-dimensional problems), writing the updated H and its
-// statistics. H is held transposed (Ht = Hᵀ, n×l), so row k of H is a
-// contiguous column of Ht and every update below is a vector operation over
-// the block's columns (no serial dependency chain per column).
-// H_true = Htin·diag(scale) (pending row scaling, see RescaleRows).
-//   kHals: `sweeps` Gauss–Seidel sweeps over k of exact coordinate minimisation
-//          H_k ← max(0, H_k − (G_k·H − B_k)/G_kk),  B = WᵀA, G = WᵀW
-//          (row-wise HALS restricted to the block: the rows only couple within
-//          a column, so blockwise and whole-matrix HALS are the same update);
-//   kMultiplicative: H ← H ⊙ B ⊘ (G H)  (Eq. 25).
-// Each block of A is read once from memory and reused from cache for AHᵀ.
-// L is the rank at compile time (fixed-size Eigen types) or Eigen::Dynamic.
-// The block size is a constant, so results do not depend on the machine.
-template <int L>
-void HPassFixed(const MatrixXd& A, const MatrixXd& W, const VectorXd& scale, const MatrixXd& Htin,
-                const Extrapolation& ex, HKernel kernel, int sweeps, MatrixXd* Htout,
-                Stats* stats) {
-  constexpr Index kBlock = 256;  // 16×256 doubles of A = 32 KiB: stays in L1/L2
-  const Index m = A.rows(), n = A.cols(), l = W.cols();
-  using Square = Eigen::Matrix<double, L, L>;
-  using Panel = Eigen::Matrix<double, Eigen::Dynamic, L>;
-  const Square G = W.transpose() * W;
-  Eigen::Matrix<double, L, 1> inv_diag(l);
-  for (Index k = 0; k < l; ++k) inv_diag[k] = G(k, k) > 0.0 ? 1.0 / G(k, k) : 0.0;
-  const Panel Wf = W;
-  const Index block = std::min(kBlock, n);
-  Panel bt(block, l), t(block, l), d(block, l);
-  // Column factors of the extrapolated start: (1 + β)·scale and β·prev_scale.
-  VectorXd now = scale, before = VectorXd::Zero(l);
-  if (ex.beta > 0.0) {
-    now = (1.0 + ex.beta) * scale;
-    before = ex.beta * *ex.prev_scale;
-  }
-  Panel aht = Panel::Zero(m, l);
-  Square hht = Square::Zero(l, l);
-  Htout->resize(n, l);
-  for (Index j0 = 0; j0 < n; j0 += block) {
-    const Index b = std::min(block, n - j0);
-    const auto a_block = A.middleCols(j0, b);
-    auto B = bt.topRows(b);
-    auto T = t.topRows(b);
-    B.noalias() = a_block.transpose() * Wf;
-    if (ex.beta > 0.0) {
-      // max(0, H + β(H − H_prev)) in one sweep over the block.
-      T = (Htin.middleRows(j0, b) * now.asDiagonal() - ex.Ht_prev->middleRows(j0, b) * before.asDiagonal())
-              .cwiseMax(0.0);
-    } else {
-      T = Htin.middleRows(j0, b) * scale.asDiagonal();
-    }
-    if (kernel == HKernel::kHals) {
-      for (int s = 0; s < sweeps; ++s) {
-        for (Index k = 0; k < l; ++k) {
-          if (inv_diag[k] == 0.0) continue;  // zero column of W: H_k does not matter
-          // Row j of the block only reads row j of T, so updating column k in
-          // place while the lazy product reads T is the Gauss–Seidel step.
-          T.col(k) = (T.col(k) - (T.lazyProduct(G.col(k)) - B.col(k)) * inv_diag[k]).cwiseMax(0.0);
-        }
-      }
-    } else {
-      auto D = d.topRows(b);
-      D.noalias() = T * G;
-      // Where (GH)_kj = 0 the entry (or W's column) is zero and stays as it is.
-      T = (D.array() > 0.0).select(T.array() * B.array() / D.array(), T.array());
-    }
-    Htout->middleRows(j0, b) = T;
-    aht.noalias() += a_block * T;
-    hht.noalias() += T.transpose() * T;
-  }
-  stats->AHt = aht;
-  stats->HHt = hht;
-}
-
-void HPass(const MatrixXd& A, const MatrixXd& W, const VectorXd& scale, const MatrixXd& Htin,
-           const Extrapolation& ex, HKernel kernel, int sweeps, MatrixXd* Htout, Stats* stats) {
-  switch (W.cols()) {
-    case 2: return HPassFixed<2>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-    case 3: return HPassFixed<3>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-    case 4: return HPassFixed<4>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-    case 5: return HPassFixed<5>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-    case 6: return HPassFixed<6>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-    case 7: return HPassFixed<7>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-    case 8: return HPassFixed<8>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-    // Rank 1 goes the dynamic way: GCC mis-diagnoses Eigen's 1×1 fixed-size
-    // products (-Warray-bounds), and rank 1 is no hot path.
-    default: return HPassFixed<Eigen::Dynamic>(A, W, scale, Htin, ex, kernel, sweeps, Htout, stats);
-  }
 }
 
 // HALS on the columns of W given the statistics of H (exact coordinate

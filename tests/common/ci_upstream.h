@@ -30,6 +30,9 @@ inline const std::string& CiExperiment() {
   static const std::string path = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
   return path;
 }
+// The short names of the tests' own tables; each test file says `using testing::kModel;`.
+inline const std::string& kModel = CiModel();
+inline const std::string& kCi = CiExperiment();
 
 // A suite whose tests share one run of the upstream stages on ci.json in a scratch folder
 // (once per test process: ctest runs each test in a process of its own).

@@ -10,19 +10,16 @@
 #include "pipeline/control/experiment_options.h"
 #include "pipeline/control/movement_plan.h"
 #include "pipeline/core/experiment.h"
+#include "pipeline/core/units.h"
 #include "pipeline/kinematics/arm_kinematics.h"
 #include "pipeline/model/arm.h"
 #include "pipeline/model/thelen_muscle.h"
+#include "tests/common/paper_experiment.h"
 
 namespace msk {
 namespace {
 
-constexpr double kDeg = 0.017453292519943295;
-
-const Experiment& Paper() {
-  static const Experiment e = LoadExperiment(std::string(MSK_SOURCE_DIR) + "/datasets/experiments/paper.json");
-  return e;
-}
+using testing::PaperExperiment;
 
 ArmOptions NoContact() {
   ArmOptions o;
@@ -33,9 +30,9 @@ ArmOptions NoContact() {
 // The movements of paper.json on `arm`, with the basic movements shortened to `duration`.
 MovementSet Movements(const Arm& arm, double duration) {
   ArmPoseKinematics kin(arm);
-  MovementPlanOptions o = MovementPlanOptionsFrom(Paper(), arm.geometry().peg_radius);
+  MovementPlanOptions o = MovementPlanOptionsFrom(PaperExperiment(), arm.geometry().peg_radius);
   o.theta_x.duration = o.theta_y.duration = duration;
-  return PlanMovements(kin, o, IkOptionsFrom(Paper()), arm.q(arm.DefaultState()));
+  return PlanMovements(kin, o, IkOptionsFrom(PaperExperiment()), arm.q(arm.DefaultState()));
 }
 
 JointTrajectory Trajectory(const Movement& m) {
@@ -43,7 +40,7 @@ JointTrajectory Trajectory(const Movement& m) {
 }
 
 CmcOptions Options() {
-  CmcOptions o = CmcOptionsFrom(Paper());
+  CmcOptions o = CmcOptionsFrom(PaperExperiment());
   o.reserve_optimal_torque = 0.05;  // docs/cmc.md: the paper.json value 1.0 fails the reserve criterion
   return o;
 }

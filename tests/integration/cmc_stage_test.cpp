@@ -13,6 +13,7 @@
 
 #include "pipeline/io/artefact_reader.h"
 #include "pipeline/io/hdf5_store.h"
+#include "tests/common/ci_upstream.h"
 #include "tests/common/run_tool.h"
 #include "tests/common/same_datasets.h"
 #include "tests/common/temp_dir.h"
@@ -22,8 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+using testing::kModel;
+using testing::kCi;
 
 // A copy of ci.json with `edit` applied, written into `dir`.
 std::string EditedExperiment(const testing::TempDir& dir, const std::string& name,

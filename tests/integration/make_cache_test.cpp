@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/common/ci_upstream.h"
 #include "tests/common/edited_experiment.h"
 #include "tests/common/run_tool.h"
 #include "tests/common/temp_dir.h"
@@ -25,7 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+using testing::kCi;
 
 class MakeCache : public ::testing::Test {
  protected:

@@ -9,20 +9,18 @@
 #include "pipeline/core/experiment.h"
 #include "pipeline/kinematics/arm_kinematics.h"
 #include "pipeline/model/arm.h"
+#include "tests/common/paper_experiment.h"
 
 namespace msk {
 namespace {
 
-const Experiment& Paper() {
-  static const Experiment e = LoadExperiment(std::string(MSK_SOURCE_DIR) + "/datasets/experiments/paper.json");
-  return e;
-}
+using testing::PaperExperiment;
 
 TEST(MovementsIk, PaperMovementsRoundTripThroughTheArmKinematics) {
   const Arm arm(LoadModelSpec(DefaultModelPath()));
   ArmPoseKinematics kin(arm);
-  MovementPlanOptions o = MovementPlanOptionsFrom(Paper(), arm.geometry().peg_radius);
-  IkOptions ik = IkOptionsFrom(Paper());
+  MovementPlanOptions o = MovementPlanOptionsFrom(PaperExperiment(), arm.geometry().peg_radius);
+  IkOptions ik = IkOptionsFrom(PaperExperiment());
   // The brief's round-trip tolerance, tighter than the experiment's reachability limits.
   ik.max_position_residual = 1e-6;
   ik.max_orientation_residual = ik.max_joint_residual = 1e-6;
@@ -58,10 +56,10 @@ TEST(MovementsIk, PaperMovementsRoundTripThroughTheArmKinematics) {
 TEST(MovementsIk, UnreachableInitialStateIsANumericalFailure) {
   const Arm arm(LoadModelSpec(DefaultModelPath()));
   ArmPoseKinematics kin(arm);
-  MovementPlanOptions o = MovementPlanOptionsFrom(Paper(), arm.geometry().peg_radius);
+  MovementPlanOptions o = MovementPlanOptionsFrom(PaperExperiment(), arm.geometry().peg_radius);
   o.initial_pose[kPoseX] += 1.0;  // a metre beyond the arm
   try {
-    PlanMovements(kin, o, IkOptionsFrom(Paper()), arm.q(arm.DefaultState()));
+    PlanMovements(kin, o, IkOptionsFrom(PaperExperiment()), arm.q(arm.DefaultState()));
     FAIL() << "expected NumericalError";
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("initial_state"), std::string::npos) << e.what();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pipeline/core/experiment.h"
+#include "pipeline/core/units.h"
 #include "pipeline/io/artefact_writer.h"
 #include "tests/common/run_tool.h"
 #include "tests/common/synthetic_artefact.h"
@@ -24,7 +25,6 @@ inline const std::string kPaper = std::string(MSK_SOURCE_DIR) + "/datasets/exper
 inline const std::vector<std::string> kMuscles = {"SUBSC", "TMIN", "BIClong", "BRA", "TRIlong", "TRIlat", "TRImed", "SUP",
                                                   "PT", "PQ", "ECRL", "ECRB", "ECU", "FCR", "FCU", "PL"};
 inline const std::vector<std::string> kCoordinates = {"shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"};
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kDt = 0.01;
 constexpr int kMovementSamples = 401;  // 4 s at 100 Hz
 
@@ -80,11 +80,11 @@ inline void WriteUpstream(const TempDir& dir) {
       pose(k, 0) = -0.0229;
       pose(k, 1) = 0.0358;
       pose(k, 2) = m == 0 ? 0.0227 - 0.0222 * t(k) / t(n - 1) : 0.0005;
-      pose(k, 3) = 17.3 * kDeg + (m == 1 ? 10 * kDeg * s : 0);
-      pose(k, 4) = 0.3 * kDeg + (m == 2 ? 10 * kDeg * s : 0);
+      pose(k, 3) = 17.3 * kRadPerDeg + (m == 1 ? 10 * kRadPerDeg * s : 0);
+      pose(k, 4) = 0.3 * kRadPerDeg + (m == 2 ? 10 * kRadPerDeg * s : 0);
       for (int j = 0; j < 5; ++j) {
-        q_d(k, j) = (10.0 * j - 20) * kDeg + (j >= 2 ? (m == 1 ? 8 : m == 2 ? 6 : 1) * kDeg * s * (j == 3 ? 1.0 : 0.6) : 0);
-        q(k, j) = q_d(k, j) - (0.05 + 0.03 * j) * kDeg * std::sin(4 * M_PI * t(k) / t(n - 1) + j);
+        q_d(k, j) = (10.0 * j - 20) * kRadPerDeg + (j >= 2 ? (m == 1 ? 8 : m == 2 ? 6 : 1) * kRadPerDeg * s * (j == 3 ? 1.0 : 0.6) : 0);
+        q(k, j) = q_d(k, j) - (0.05 + 0.03 * j) * kRadPerDeg * std::sin(4 * M_PI * t(k) / t(n - 1) + j);
         reserve(k, j) = 1e-3 * (j + 1) * std::cos(2 * M_PI * t(k) / t(n - 1) + j);
       }
     }
@@ -178,13 +178,13 @@ inline void WriteTrials(const std::string& path, const TrialsSpec& spec) {
   std::vector<std::int64_t> lc_success;
   for (int k = 1; k <= spec.trials; ++k) {
     const double frac = spec.trials > 1 ? (k - 1.0) / (spec.trials - 1.0) : 1.0;
-    const double err = spec.first_error_deg * std::pow(spec.last_error_deg / spec.first_error_deg, frac) * kDeg;
+    const double err = spec.first_error_deg * std::pow(spec.last_error_deg / spec.first_error_deg, frac) * kRadPerDeg;
     const bool ok = spec.success || k < spec.trials / 2;
     Eigen::VectorXd t(n), pen(n);
     std::vector<std::int64_t> stage(n), touching(n);
     Eigen::MatrixXd theta(n, 2), theta_d(n, 2), seen(n, 2), e = Eigen::MatrixXd::Zero(n, 2), pose(n, 6), force(n, 3),
         h_fb(n, channels), h_ff(n, channels), u(16, n), a(16, n), q(n, 5);
-    const double theta0[2] = {17.3 * kDeg, 0.3 * kDeg};
+    const double theta0[2] = {17.3 * kRadPerDeg, 0.3 * kRadPerDeg};
     double sum[3] = {0, 0, 0};
     int count[3] = {0, 0, 0};
     for (int i = 0; i < n; ++i) {
@@ -197,7 +197,7 @@ inline void WriteTrials(const std::string& path, const TrialsSpec& spec) {
         theta_d(i, d) = stage[i] <= 2 ? theta0[d] : theta0[d] * (1 - s3);
         const double wobble = err * (d == 0 ? 1.3 : 0.7) * std::sin(2.1 * ti + d) * (stage[i] == 1 ? 0.2 : 1.0);
         theta(i, d) = stage[i] == 4 ? theta_d(i, d) + wobble * std::exp(-(ti - 7) * 3) : theta_d(i, d) + wobble;
-        seen(i, d) = spec.feedback == "low-precision" ? std::round(theta(i, d) / (0.5 * kDeg)) * 0.5 * kDeg : theta(i, d);
+        seen(i, d) = spec.feedback == "low-precision" ? std::round(theta(i, d) / (0.5 * kRadPerDeg)) * 0.5 * kRadPerDeg : theta(i, d);
         if (stage[i] == 2 || stage[i] == 3) e(i, d) = seen(i, d) - theta_d(i, d);
       }
       const double abs_err = (std::abs(theta(i, 0) - theta_d(i, 0)) + std::abs(theta(i, 1) - theta_d(i, 1))) / 2;
@@ -222,7 +222,7 @@ inline void WriteTrials(const std::string& path, const TrialsSpec& spec) {
       force(i, 2) = fn;
       pen(i) = touching[i] ? 2e-6 + (std::abs(ti - 1.02) < 0.03 ? 1.2e-4 : 0) : 0;
       for (int c = 0; c < channels; ++c) {
-        h_fb(i, c) = -e(i, c % 2) / kDeg * 0.4;
+        h_fb(i, c) = -e(i, c % 2) / kRadPerDeg * 0.4;
         h_ff(i, c) = (1 - std::exp(-0.5 * k)) * 0.3 * std::sin(0.8 * ti + c);
       }
       const Eigen::Vector2d h(h_fb(i, 0) + h_ff(i, 0) + (stage[i] == 3 ? -0.25 * (1 - s3) : 0.15),
@@ -266,9 +266,9 @@ inline void WriteTrials(const std::string& path, const TrialsSpec& spec) {
                         {"insertion_depth_mm", depth * 1e3},
                         {"max_penetration_mm", pen.maxCoeff() * 1e3},
                         {"contact_force_peak_N", force.col(2).maxCoeff()},
-                        {"mean_orientation_error_deg", lc_err(kk) / kDeg},
-                        {"mean_orientation_error_settle_deg", lc_settle(kk) / kDeg},
-                        {"mean_orientation_error_rotate_deg", lc_rotate(kk) / kDeg},
+                        {"mean_orientation_error_deg", lc_err(kk) / kRadPerDeg},
+                        {"mean_orientation_error_settle_deg", lc_settle(kk) / kRadPerDeg},
+                        {"mean_orientation_error_rotate_deg", lc_rotate(kk) / kRadPerDeg},
                         {"stage_start_s", {0.0, 1.0, 3.0, 7.0}},
                         {"wall_time_s", 0.5},
                         {"status", "complete"}});

@@ -36,10 +36,10 @@ TEST(ReportSummary, FullRunMatchesTheSchemaAndTheArtefacts) {
     const Eigen::VectorXd err = t.Vector("/learning_curve/mean_orientation_error");
     const nlohmann::json& j = s["conditions"][c];
     ASSERT_EQ(j["trials"].get<int>(), err.size());
-    EXPECT_NEAR(j["mean_orientation_error_deg"].get<double>(), err(err.size() - 1) / kDeg, 1e-12);
+    EXPECT_NEAR(j["mean_orientation_error_deg"].get<double>(), err(err.size() - 1) / kRadPerDeg, 1e-12);
     ASSERT_EQ(j["error_per_trial_deg"].size(), static_cast<size_t>(err.size()));
     for (Eigen::Index k = 0; k < err.size(); ++k)
-      EXPECT_NEAR(j["error_per_trial_deg"][static_cast<size_t>(k)].get<double>(), err(k) / kDeg, 1e-12);
+      EXPECT_NEAR(j["error_per_trial_deg"][static_cast<size_t>(k)].get<double>(), err(k) / kRadPerDeg, 1e-12);
     EXPECT_NEAR(j["insertion_depth_mm"].get<double>(),
                 t.Vector("/learning_curve/insertion_depth")(err.size() - 1) * 1e3, 1e-9);
     EXPECT_EQ(j["success"].get<bool>(), t.Ints("/learning_curve/success").back() == 1);
@@ -55,7 +55,7 @@ TEST(ReportSummary, FullRunMatchesTheSchemaAndTheArtefacts) {
   EXPECT_EQ(s["synergies"]["sparseness"]["theta_y"].size(), 2u);
   const io::ArtefactReader act(dir / "activations.h5", "activations");
   const Eigen::MatrixXd e = act.Matrix("/movements/theta_x/tracking_error");
-  const double rms = std::sqrt(e.col(3).squaredNorm() / static_cast<double>(e.rows())) / kDeg;
+  const double rms = std::sqrt(e.col(3).squaredNorm() / static_cast<double>(e.rows())) / kRadPerDeg;
   EXPECT_NEAR(s["cmc"]["tracking_rms_deg"]["theta_x"]["deviation"].get<double>(), rms, 1e-12);
   const Eigen::MatrixXd reserve = act.Matrix("/movements/approach/reserve_torque");
   EXPECT_NEAR(s["cmc"]["reserve_peak_Nm"]["approach"]["flexion"].get<double>(), reserve.col(4).cwiseAbs().maxCoeff(), 1e-15);

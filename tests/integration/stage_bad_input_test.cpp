@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 using testing::EditedArtefact;
 using testing::EditedJson;
 
-const std::string& kModel = testing::CiModel();
-const std::string& kCi = testing::CiExperiment();
+using testing::kModel;
+using testing::kCi;
 
 // One bad invocation of a stage.
 struct Case {

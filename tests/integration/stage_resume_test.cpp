@@ -22,8 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ShellQuote;
 
-const std::string& kModel = testing::CiModel();
-const std::string& kCi = testing::CiExperiment();
+using testing::kModel;
+using testing::kCi;
 
 class StageResume : public testing::CiUpstreamSuite {
  protected:

@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 using testing::ExpectSameDatasets;
 using testing::ShellQuote;
 
-const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+using testing::kModel;
+using testing::kCi;
 const std::string kSlurm = std::string(MSK_SOURCE_DIR) + "/runners/slurm";
 
 class SweepStage : public ::testing::Test {

@@ -11,6 +11,7 @@
 #include "pipeline/io/artefact_writer.h"
 #include "pipeline/io/hdf5_store.h"
 #include "pipeline/synergy/hungarian.h"
+#include "tests/common/ci_upstream.h"
 #include "tests/common/run_tool.h"
 #include "tests/common/synthetic_artefact.h"
 #include "tests/common/temp_dir.h"
@@ -18,7 +19,7 @@
 namespace msk {
 namespace {
 
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+using testing::kCi;
 
 // ci.json with the paper's synergy rules (no activation floor, columns ordered by the
 // acceleration correlation): what the planted data below is built for.

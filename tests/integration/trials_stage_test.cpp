@@ -24,8 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+using testing::kModel;
+using testing::kCi;
 
 std::string EditedCi(const std::string& dir, const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
   return testing::EditedJson(kCi, dir + "/" + name, edit);

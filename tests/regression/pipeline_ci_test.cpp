@@ -4,7 +4,7 @@
 // (2) golden figures with tolerances in datasets/reference/ci_regression.json,
 // so an unintended change of the numbers shows up here.
 // Refresh the golden file deliberately with:
-//   MSK_UPDATE_GOLDEN=1 build/tests/regression_pipeline_ci_test
+//   MSK_UPDATE_GOLDEN=1 build/tests/regression --gtest_filter='PipelineCi.*'
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/core/units.h"
 #include "pipeline/io/artefact_reader.h"
 #include "tests/common/ci_upstream.h"
 #include "tests/common/run_tool.h"
@@ -21,11 +22,10 @@
 namespace msk {
 namespace {
 
-const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+using testing::kModel;
+using testing::kCi;
 const std::string kGolden = std::string(MSK_SOURCE_DIR) + "/datasets/reference/ci_regression.json";
 const char* const kMovements[] = {"approach", "theta_x", "theta_y"};
-constexpr double kDeg = M_PI / 180.0;
 
 class PipelineCi : public ::testing::Test {
  protected:
@@ -56,8 +56,8 @@ TEST_F(PipelineCi, CmcMeetsTheTrackingReserveAndRangeCriteria) {
     for (int j = 0; j < 5; ++j) {
       const bool is_locked = std::find(locked.begin(), locked.end(), coords[static_cast<size_t>(j)]) != locked.end();
       const double rms = std::sqrt(err.col(j).squaredNorm() / static_cast<double>(err.rows()));
-      EXPECT_LE(rms, 0.5 * kDeg) << m << " dof " << j;
-      EXPECT_LE(err.col(j).cwiseAbs().maxCoeff(), 1.5 * kDeg) << m << " dof " << j;
+      EXPECT_LE(rms, 0.5 * kRadPerDeg) << m << " dof " << j;
+      EXPECT_LE(err.col(j).cwiseAbs().maxCoeff(), 1.5 * kRadPerDeg) << m << " dof " << j;
       if (!is_locked) {
         EXPECT_LE(reserve.col(j).cwiseAbs().maxCoeff(), 0.1 * net.col(j).cwiseAbs().maxCoeff()) << m << " dof " << j;
       }
@@ -95,7 +95,7 @@ nlohmann::json Figures(const std::string& activations, const std::string& synerg
     const Eigen::MatrixXd A = a.Matrix(std::string("/movements/") + m + "/A");
     double worst_rms = 0;
     for (int j = 0; j < 5; ++j) worst_rms = std::max(worst_rms, std::sqrt(err.col(j).squaredNorm() / static_cast<double>(err.rows())));
-    f[std::string(m) + "_worst_tracking_rms_deg"] = worst_rms / kDeg;
+    f[std::string(m) + "_worst_tracking_rms_deg"] = worst_rms / kRadPerDeg;
     f[std::string(m) + "_mean_activation"] = A.mean();
     f[std::string(m) + "_max_activation"] = A.maxCoeff();
   }

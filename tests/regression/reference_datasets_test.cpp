@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/synergy/hungarian.h"
+#include "tests/common/ci_upstream.h"
 #include "tests/common/compare_artefacts.h"
 #include "tests/common/run_tool.h"
 #include "tests/common/temp_dir.h"
@@ -22,8 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kModel = std::string(MSK_SOURCE_DIR) + "/datasets/models/arm16.json";
-const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
+using testing::kModel;
+using testing::kCi;
 const std::string kRef = std::string(MSK_SOURCE_DIR) + "/datasets/reference/ci";
 
 const testing::Tolerances& Tol() {

@@ -5,16 +5,15 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/kinematics/reference_chain.h"
 
 namespace msk {
 namespace {
 
-constexpr double kDeg = 0.017453292519943295;
-
 MovementPlanOptions PaperLikeOptions() {
   MovementPlanOptions o;
-  o.initial_pose << -0.0229, 0.0358, 0.0227, 17.3 * kDeg, 0.3 * kDeg, 0;
+  o.initial_pose << -0.0229, 0.0358, 0.0227, 17.3 * kRadPerDeg, 0.3 * kRadPerDeg, 0;
   o.sample_interval = 0.01;
   o.theta_x.duration = o.theta_y.duration = 2.0;
   return o;
@@ -24,10 +23,10 @@ TEST(MovementPlan, LowestPointOfATiltedPeg) {
   PoseVector p;
   p << 0, 0, 0.02, 0, 0, 0;
   EXPECT_DOUBLE_EQ(LowestPointHeight(p, 0.0375), 0.02);
-  p[kPoseThetaX] = 30 * kDeg;
+  p[kPoseThetaX] = 30 * kRadPerDeg;
   EXPECT_NEAR(LowestPointHeight(p, 0.0375), 0.02 - 0.0375 * 0.5, 1e-15);
-  p[kPoseThetaY] = 20 * kDeg;  // tilt = acos(cos30·cos20)
-  const double tilt = std::acos(std::cos(30 * kDeg) * std::cos(20 * kDeg));
+  p[kPoseThetaY] = 20 * kRadPerDeg;  // tilt = acos(cos30·cos20)
+  const double tilt = std::acos(std::cos(30 * kRadPerDeg) * std::cos(20 * kRadPerDeg));
   EXPECT_NEAR(LowestPointHeight(p, 0.0375), 0.02 - 0.0375 * std::sin(tilt), 1e-15);
 }
 
@@ -83,8 +82,11 @@ TEST(MovementPlan, PlansAndSolvesAllThreeMovementsOnTheReferenceChain) {
     EXPECT_LT(m.solution.summary.worst_joint_residual, 1e-6) << m.name;
     for (int k = 0; k < m.targets.num_samples(); ++k) {
       const PoseVector p = chain.Pose(m.solution.q.row(k).transpose());
-      for (int c = 0; c < 6; ++c)
-        if (m.targets.pose_weight[c] > 0) EXPECT_NEAR(p[c], m.targets.pose(k, c), 1e-6) << m.name << " " << k;
+      for (int c = 0; c < 6; ++c) {
+        if (m.targets.pose_weight[c] > 0) {
+          EXPECT_NEAR(p[c], m.targets.pose(k, c), 1e-6) << m.name << " " << k;
+        }
+      }
     }
   }
   // The approach starts at the initial state; the basic movements 10 mm above it, at rest.

@@ -7,12 +7,11 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/kinematics/reference_chain.h"
 
 namespace msk {
 namespace {
-
-constexpr double kDeg = 0.017453292519943295;
 
 // Smooth joint trajectory around q0; the targets are its exact FK.
 Eigen::MatrixXd SmoothJointPath(const Eigen::VectorXd& q0, int n, double h) {
@@ -85,7 +84,7 @@ TEST(InverseKinematics, HeldJointsStayAndOrientationIsTracked) {
   t.pose.resize(n, 6);
   for (int k = 0; k < n; ++k) {
     t.pose.row(k) = p0.transpose();
-    t.pose(k, kPoseThetaX) += 10 * kDeg * std::sin(M_PI * k / (n - 1));
+    t.pose(k, kPoseThetaX) += 10 * kRadPerDeg * std::sin(M_PI * k / (n - 1));
   }
   t.pose_weight << 0, 0, 0, 1, 1, 1;
   t.joint_target = Eigen::MatrixXd::Zero(n, 5);

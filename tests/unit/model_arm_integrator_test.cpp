@@ -8,30 +8,20 @@
 
 #include <cmath>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/arm_integrator.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180;
-
-const Arm& TheArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
-
-SimTK::State Start(const Arm& arm, double u) {
-  SimTK::State s = arm.DefaultState();
-  arm.SetExcitations(s, Eigen::VectorXd::Constant(arm.num_muscles(), u));
-  arm.SetActivations(s, Eigen::VectorXd::Constant(arm.num_muscles(), u));
-  arm.EquilibrateMuscles(s);
-  return s;
-}
+using testing::ShippedArm;
+using testing::EquilibratedStart;
 
 // 100 Hz ticks with an excitation edit at each (as RunTrial does).
 PegPose RunTicks(const IntegratorOptions& opt, double duration, long* realizations = nullptr) {
-  const Arm& arm = TheArm();
-  ArmIntegrator integ(arm, Start(arm, 0.05), opt);
+  const Arm& arm = ShippedArm();
+  ArmIntegrator integ(arm, EquilibratedStart(arm, 0.05), opt);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(arm.num_muscles(), 0.05);
   for (int k = 1; k <= static_cast<int>(std::lround(duration / 0.01)); ++k) {
     arm.SetExcitations(integ.UpdState(), u);
@@ -62,15 +52,15 @@ TEST(ArmIntegrator, EsdirkAgreesWithCPodesThroughImpactAndSliding) {
   const PegPose fine = RunTicks(tight, 0.3);
   std::printf("default ESDIRK %ld realisations, CPodes 1e-8 %ld; default vs CPodes: %.3f um, %.5f deg; "
               "ESDIRK 1e-5 vs CPodes: %.4f um\n",
-              r_default, r_cpodes, 1e6 * PositionDifference(def, ref), AngleDifference(def, ref) / kDeg,
+              r_default, r_cpodes, 1e6 * PositionDifference(def, ref), AngleDifference(def, ref) / kRadPerDeg,
               1e6 * PositionDifference(fine, ref));
   // The default is within the trial-level accuracy the pipeline needs...
   EXPECT_LT(PositionDifference(def, ref), 1e-6);
-  EXPECT_LT(AngleDifference(def, ref), 0.01 * kDeg);
+  EXPECT_LT(AngleDifference(def, ref), 0.01 * kRadPerDeg);
   // ...and ESDIRK converges to the same solution as CPodes (an independent
   // method and Jacobian): ESDIRK at 1e-5 and CPodes at 1e-8 agree to 0.05 µm.
   EXPECT_LT(PositionDifference(fine, ref), 5e-8);
-  EXPECT_LT(AngleDifference(fine, ref), 1e-4 * kDeg);
+  EXPECT_LT(AngleDifference(fine, ref), 1e-4 * kRadPerDeg);
   // The peg has slid ~7 mm down the bore (from 30 mm deep): the comparison is
   // not trivial. (7.1 mm since the retinacula are rings, the wrist extensors'
   // moment arms smaller; 7.9 mm with the issue-11 ellipsoid; 8.0 before.)
@@ -100,8 +90,8 @@ TEST(ArmIntegrator, EsdirkConservesEnergyWithoutDissipation) {
 }
 
 TEST(ArmIntegrator, EditsTakeEffectAtTheNextStep) {
-  const Arm& arm = TheArm();
-  ArmIntegrator a(arm, Start(arm, 0.05)), b(arm, Start(arm, 0.05));
+  const Arm& arm = ShippedArm();
+  ArmIntegrator a(arm, EquilibratedStart(arm, 0.05)), b(arm, EquilibratedStart(arm, 0.05));
   a.StepTo(0.02);
   b.StepTo(0.02);
   EXPECT_EQ(arm.q(a.state()), arm.q(b.state()));  // same calls, bit-identical

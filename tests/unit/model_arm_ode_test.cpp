@@ -11,22 +11,13 @@
 
 #include "pipeline/model/arm_integrator.h"
 #include "pipeline/model/arm_ode.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-const Arm& TheArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
-
-SimTK::State Start(const Arm& arm, double u) {
-  SimTK::State s = arm.DefaultState();
-  arm.SetExcitations(s, Eigen::VectorXd::Constant(arm.num_muscles(), u));
-  arm.SetActivations(s, Eigen::VectorXd::Constant(arm.num_muscles(), u));
-  arm.EquilibrateMuscles(s);
-  return s;
-}
+using testing::ShippedArm;
+using testing::EquilibratedStart;
 
 // Central differences of f over every column, steps relative to the state's scales.
 Eigen::MatrixXd CentralJacobian(ArmOde& ode, double t, const Eigen::VectorXd& y) {
@@ -51,7 +42,7 @@ Eigen::MatrixXd CentralJacobian(ArmOde& ode, double t, const Eigen::VectorXd& y)
 // the force–velocity curve) are where one-sided and central differences
 // legitimately differ.
 void ExpectJacobiansAgree(SimTK::State s, double rel) {
-  const Arm& arm = TheArm();
+  const Arm& arm = ShippedArm();
   const int nm = arm.num_muscles();
   Eigen::VectorXd u(nm), a = arm.activations(s), l = arm.fiber_lengths(s);
   for (int i = 0; i < nm; ++i) {
@@ -102,8 +93,8 @@ void ExpectJacobiansAgree(SimTK::State s, double rel) {
 }
 
 TEST(ArmOde, PackUnpackAndDerivativeAreSimbodys) {
-  const Arm& arm = TheArm();
-  SimTK::State s = Start(arm, 0.2);
+  const Arm& arm = ShippedArm();
+  SimTK::State s = EquilibratedStart(arm, 0.2);
   Vector5d qd;
   qd << 0.1, -0.2, 0.3, 0.05, -0.1;
   arm.SetQDot(s, qd);
@@ -127,17 +118,17 @@ TEST(ArmOde, PackUnpackAndDerivativeAreSimbodys) {
 }
 
 TEST(ArmOde, StructuredJacobianMatchesFiniteDifferencesInFreeMotion) {
-  SimTK::State s = Start(TheArm(), 0.3);
+  SimTK::State s = EquilibratedStart(ShippedArm(), 0.3);
   Vector5d qd;
   qd << 0.2, -0.3, 0.4, 0.1, -0.2;
-  TheArm().SetQDot(s, qd);
+  ShippedArm().SetQDot(s, qd);
   ExpectJacobiansAgree(s, 2e-4);
 }
 
 TEST(ArmOde, StructuredJacobianMatchesFiniteDifferencesInContact) {
   // 40 ms from the insertion posture: the peg has hit the bore wall.
-  const Arm& arm = TheArm();
-  ArmIntegrator integ(arm, Start(arm, 0.05));
+  const Arm& arm = ShippedArm();
+  ArmIntegrator integ(arm, EquilibratedStart(arm, 0.05));
   integ.StepTo(0.04);
   ASSERT_TRUE(arm.Contact(integ.state()).touching);
   ExpectJacobiansAgree(integ.state(), 2e-4);
@@ -151,7 +142,7 @@ TEST(ArmOde, StructuredJacobianMatchesFiniteDifferencesInContact) {
 Eigen::VectorXd FreshDerivative(const SimTK::State& s, double t, const Eigen::VectorXd& y) {
   SimTK::State w = s;
   w.invalidateAll(SimTK::Stage::Instance);
-  ArmOde fresh(TheArm(), w);
+  ArmOde fresh(ShippedArm(), w);
   Eigen::VectorXd f;
   fresh.Derivative(t, y, &f);
   return f;
@@ -164,15 +155,15 @@ void ExpectBitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 // In contact, 40 ms from the insertion posture, as the integrator leaves it.
 struct InContact {
-  InContact() : integ(TheArm(), Start(TheArm(), 0.05)) {
+  InContact() : integ(ShippedArm(), EquilibratedStart(ShippedArm(), 0.05)) {
     integ.StepTo(0.04);
-    EXPECT_TRUE(TheArm().Contact(integ.state()).touching);
+    EXPECT_TRUE(ShippedArm().Contact(integ.state()).touching);
   }
   ArmIntegrator integ;
 };
 
 TEST(ArmOde, ExcitationEditKeepsTheForcesAndGivesTheFullEvaluationsBits) {
-  const Arm& arm = TheArm();
+  const Arm& arm = ShippedArm();
   const int nm = arm.num_muscles();
   InContact c;
   ArmOde ode(arm, c.integ.state());
@@ -194,7 +185,7 @@ TEST(ArmOde, ExcitationEditKeepsTheForcesAndGivesTheFullEvaluationsBits) {
 }
 
 TEST(ArmOde, ReserveOrStateEditFallsBackToAFullEvaluation) {
-  const Arm& arm = TheArm();
+  const Arm& arm = ShippedArm();
   InContact c;
   ArmOde ode(arm, c.integ.state());
   const double t = c.integ.time();

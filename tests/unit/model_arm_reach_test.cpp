@@ -11,17 +11,14 @@
 #include <cmath>
 #include <random>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/arm.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-const Arm& DefaultArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
+using testing::ShippedArm;
 
 // Damped Gauss–Newton on (x, y, z, θx, θy) — θz is not controllable with 5 DoF.
 bool SolvePose(const Arm& arm, SimTK::State& s, const Eigen::Matrix<double, 5, 1>& target, Vector5d* q_out) {
@@ -45,8 +42,8 @@ bool SolvePose(const Arm& arm, SimTK::State& s, const Eigen::Matrix<double, 5, 1
   arm.SetQ(s, q);
   const Vector6d p = PegPoseVector(arm.PegPoseInHole(s));
   std::printf("IK did not converge: q [deg] = %.2f %.2f %.2f %.2f %.2f; pose = %.4f %.4f %.4f %.2f %.2f %.2f\n",
-              q[0] / kDeg, q[1] / kDeg, q[2] / kDeg, q[3] / kDeg, q[4] / kDeg, p[0], p[1], p[2], p[3] / kDeg,
-              p[4] / kDeg, p[5] / kDeg);
+              q[0] / kRadPerDeg, q[1] / kRadPerDeg, q[2] / kRadPerDeg, q[3] / kRadPerDeg, q[4] / kRadPerDeg, p[0], p[1], p[2], p[3] / kRadPerDeg,
+              p[4] / kRadPerDeg, p[5] / kRadPerDeg);
   return false;
 }
 
@@ -68,7 +65,7 @@ void ExpectInRange(const Arm& arm, const Vector5d& q, const std::string& what) {
 }
 
 TEST(ArmReach, PaperInitialStateIsReachableWithMusclesInRange) {
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   const ModelSpec& spec = arm.spec();
   Eigen::Matrix<double, 5, 1> target;
@@ -80,12 +77,12 @@ TEST(ArmReach, PaperInitialStateIsReachableWithMusclesInRange) {
   arm.SetQ(s, q);
   ExpectMusclesInRange(arm, s, "at the initial state");
   const PegPose p = arm.PegPoseInHole(s);
-  std::printf("initial state: q [deg] = %.2f %.2f %.2f %.2f %.2f, theta_z = %.2f deg\n", q[0] / kDeg, q[1] / kDeg,
-              q[2] / kDeg, q[3] / kDeg, q[4] / kDeg, p.theta_z / kDeg);
+  std::printf("initial state: q [deg] = %.2f %.2f %.2f %.2f %.2f, theta_z = %.2f deg\n", q[0] / kRadPerDeg, q[1] / kRadPerDeg,
+              q[2] / kRadPerDeg, q[3] / kRadPerDeg, q[4] / kRadPerDeg, p.theta_z / kRadPerDeg);
 }
 
 TEST(ArmReach, InsertionPoseIsInsideRangesWithMusclesInRange) {
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   ExpectInRange(arm, arm.q(s), "at the insertion posture");
   ExpectMusclesInRange(arm, s, "at the insertion posture");
@@ -98,7 +95,7 @@ TEST(ArmReach, InsertionPoseIsInsideRangesWithMusclesInRange) {
 }
 
 TEST(ArmReach, WristProducesPegRotationsAboutHoleXAndY) {
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   const Eigen::Matrix<double, 6, 5> J = arm.PegPoseJacobian(s);
   // Rows θx, θy over columns pro_sup, deviation, flexion: full rank, well conditioned.
@@ -113,18 +110,18 @@ TEST(ArmReach, WristProducesPegRotationsAboutHoleXAndY) {
 }
 
 TEST(ArmPaths, WellDefinedAndContinuousOverTheJointRanges) {
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   const Vector5d lo = arm.range_min(), hi = arm.range_max();
   // Working ranges (docs/model.md): shoulder rotation −65…20° (the source
   // allows ±180°; beyond −68° TRIlong's origin enters its humeral-head
   // cylinder), elbow 30–130°, pro/supination ±60°, wrist full range.
   Vector5d a = lo, b = hi;
-  a[0] = -65 * kDeg;
-  b[0] = 20 * kDeg;
-  a[1] = 30 * kDeg;
-  a[2] = -60 * kDeg;
-  b[2] = 60 * kDeg;
+  a[0] = -65 * kRadPerDeg;
+  b[0] = 20 * kRadPerDeg;
+  a[1] = 30 * kRadPerDeg;
+  a[2] = -60 * kRadPerDeg;
+  b[2] = 60 * kRadPerDeg;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(0, 1);
   int checked = 0;

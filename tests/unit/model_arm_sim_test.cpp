@@ -9,14 +9,12 @@
 #include <thread>
 
 #include "pipeline/model/arm_integrator.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-const Arm& ContactArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
+using testing::ShippedArm;
 
 struct RunResult {
   Vector5d q;
@@ -46,7 +44,7 @@ RunResult Simulate(const Arm& arm, double duration, double excitation, const Int
 }
 
 TEST(ArmSimulation, PegInHoleWithConstantExcitationsStaysSane) {
-  const Arm& arm = ContactArm();
+  const Arm& arm = ShippedArm();
   const auto t0 = std::chrono::steady_clock::now();
   const RunResult r = Simulate(arm, 0.3, 0.05, IntegratorOptions{});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -60,7 +58,7 @@ TEST(ArmSimulation, PegInHoleWithConstantExcitationsStaysSane) {
 }
 
 TEST(ArmSimulation, RunsAreBitIdentical) {
-  const Arm& arm = ContactArm();
+  const Arm& arm = ShippedArm();
   const RunResult a = Simulate(arm, 0.05, 0.1, IntegratorOptions{}), b = Simulate(arm, 0.05, 0.1, IntegratorOptions{});
   for (int k = 0; k < 5; ++k) EXPECT_EQ(a.q[k], b.q[k]);
   EXPECT_EQ(a.steps, b.steps);

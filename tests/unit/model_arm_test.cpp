@@ -7,13 +7,12 @@
 
 #include <cmath>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/arm.h"
 #include "pipeline/model/coupled_wrist.h"
 
 namespace msk {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 const ModelSpec& Spec() {
   static const ModelSpec spec = LoadModelSpec(DefaultModelPath());
@@ -34,13 +33,13 @@ int MuscleIndex(const Arm& arm, const std::string& name) {
 std::vector<Vector5d> TestPoses() {
   std::vector<Vector5d> poses;
   Vector5d q;
-  q << -20 * kDeg, 80 * kDeg, 0, 0, 0;
+  q << -20 * kRadPerDeg, 80 * kRadPerDeg, 0, 0, 0;
   poses.push_back(q);
-  q << -45 * kDeg, 100 * kDeg, 30 * kDeg, 10 * kDeg, -30 * kDeg;
+  q << -45 * kRadPerDeg, 100 * kRadPerDeg, 30 * kRadPerDeg, 10 * kRadPerDeg, -30 * kRadPerDeg;
   poses.push_back(q);
-  q << 0, 60 * kDeg, -40 * kDeg, -5 * kDeg, 40 * kDeg;
+  q << 0, 60 * kRadPerDeg, -40 * kRadPerDeg, -5 * kRadPerDeg, 40 * kRadPerDeg;
   poses.push_back(q);
-  q << -10 * kDeg, 120 * kDeg, 60 * kDeg, 20 * kDeg, 20 * kDeg;
+  q << -10 * kRadPerDeg, 120 * kRadPerDeg, 60 * kRadPerDeg, 20 * kRadPerDeg, 20 * kRadPerDeg;
   poses.push_back(q);
   return poses;
 }
@@ -222,7 +221,7 @@ TEST(ArmDynamics, EnergyConservedWithJointLimitSpringsEngaged) {
   SimTK::State s = arm.DefaultState();
   Vector5d q, qd;
   // Beyond the shoulder_rot (−10°) and deviation (20°) limits, moving further out.
-  q << 10 * kDeg, 60 * kDeg, 0, 22 * kDeg, 0;
+  q << 10 * kRadPerDeg, 60 * kRadPerDeg, 0, 22 * kRadPerDeg, 0;
   qd << 2.0, 0.0, 0.5, 1.0, 0.0;
   arm.SetQ(s, q);
   arm.SetQDot(s, qd);
@@ -239,7 +238,7 @@ TEST(ArmDynamics, AccelerationMapMatchesForwardDynamics) {
   const Arm& arm = DefaultArm();
   SimTK::State s = arm.DefaultState();
   Vector5d q, qd, tau;
-  q << -30 * kDeg, 90 * kDeg, 10 * kDeg, 5 * kDeg, -10 * kDeg;
+  q << -30 * kRadPerDeg, 90 * kRadPerDeg, 10 * kRadPerDeg, 5 * kRadPerDeg, -10 * kRadPerDeg;
   qd << 0.3, -0.5, 0.8, 0.2, -0.4;
   tau << 0.5, -1.0, 0.2, 0.1, -0.3;
   arm.SetQ(s, q);
@@ -260,7 +259,7 @@ TEST(ArmKinematics, PegPoseJacobianMatchesFiniteDifferences) {
   const Arm& arm = DefaultArm();
   SimTK::State s = arm.DefaultState();
   Vector5d q;
-  q << -30 * kDeg, 90 * kDeg, 10 * kDeg, 5 * kDeg, -10 * kDeg;
+  q << -30 * kRadPerDeg, 90 * kRadPerDeg, 10 * kRadPerDeg, 5 * kRadPerDeg, -10 * kRadPerDeg;
   arm.SetQ(s, q);
   const Eigen::Matrix<double, 6, 5> J = arm.PegPoseJacobian(s);
   const double h = 1e-6;

@@ -10,11 +10,10 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 
 namespace msk {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180;
 
 // The three contact conditions written directly from the solids, with
 // unknowns u = (x, y, z, phi1, phi2, psi): the bottom rim points at angles
@@ -61,8 +60,8 @@ Eigen::Vector3d SolveContactConditions(const PegHoleGeometry& g, double tx, doub
   u.head<3>() = -(g.hole_radius - g.peg_radius * std::cos(tilt)) * h;
   // rim angle of the lowest point (in the peg frame) = direction of +h
   const double phi_low = std::atan2(h.dot(R_HP.col(1)), h.dot(R_HP.col(0)));
-  u[3] = phi_low + 95 * kDeg;
-  u[4] = phi_low - 95 * kDeg;
+  u[3] = phi_low + 95 * kRadPerDeg;
+  u[4] = phi_low - 95 * kRadPerDeg;
   u[5] = std::atan2(h.y(), h.x());
   for (int it = 0; it < 60; ++it) {
     const Eigen::Matrix<double, 6, 1> e = Conditions(g, R_HP, u);
@@ -94,10 +93,10 @@ TEST(ContactGeometry, ThreePointFormulaMatchesContactConditions) {
   const double cases[][2] = {{8, 0}, {17.3, 0}, {30, 0}, {0, 12}, {0, -24},
                              {-10, 0}, {10, 10}, {-6, 15}, {5.5, 0}};
   for (const auto& c : cases) {
-    SCOPED_TRACE(testing::Message() << "theta_x " << c[0] << " theta_y " << c[1]);
-    const ThreePointState s = AnalyticThreePointContact(g, c[0] * kDeg, c[1] * kDeg);
+    SCOPED_TRACE(::testing::Message() << "theta_x " << c[0] << " theta_y " << c[1]);
+    const ThreePointState s = AnalyticThreePointContact(g, c[0] * kRadPerDeg, c[1] * kRadPerDeg);
     ASSERT_TRUE(s.exists);
-    const Eigen::Vector3d p = SolveContactConditions(g, c[0] * kDeg, c[1] * kDeg);
+    const Eigen::Vector3d p = SolveContactConditions(g, c[0] * kRadPerDeg, c[1] * kRadPerDeg);
     EXPECT_NEAR(s.position.x(), p.x(), 1e-9);
     EXPECT_NEAR(s.position.y(), p.y(), 1e-9);
     EXPECT_NEAR(s.position.z(), p.z(), 1e-9);
@@ -106,7 +105,7 @@ TEST(ContactGeometry, ThreePointFormulaMatchesContactConditions) {
 
 TEST(ContactGeometry, OffsetIsAgainstTheLeanForBothAxesAndSigns) {
   PegHoleGeometry g;
-  const double t = 17.3 * kDeg;
+  const double t = 17.3 * kRadPerDeg;
   const ThreePointState px = AnalyticThreePointContact(g, t, 0);
   const ThreePointState nx = AnalyticThreePointContact(g, -t, 0);
   const ThreePointState py = AnalyticThreePointContact(g, 0, t);
@@ -128,11 +127,11 @@ TEST(ContactGeometry, OffsetIsAgainstTheLeanForBothAxesAndSigns) {
 
 TEST(ContactGeometry, NoThreePointStateBelowCriticalTilt) {
   PegHoleGeometry g;
-  EXPECT_NEAR(g.critical_tilt() / kDeg, 5.1, 0.05);
-  EXPECT_FALSE(AnalyticThreePointContact(g, 5.0 * kDeg, 0).exists);
-  EXPECT_FALSE(AnalyticThreePointContact(g, 3 * kDeg, 3 * kDeg).exists);  // tilt 4.24 deg
+  EXPECT_NEAR(g.critical_tilt() / kRadPerDeg, 5.1, 0.05);
+  EXPECT_FALSE(AnalyticThreePointContact(g, 5.0 * kRadPerDeg, 0).exists);
+  EXPECT_FALSE(AnalyticThreePointContact(g, 3 * kRadPerDeg, 3 * kRadPerDeg).exists);  // tilt 4.24 deg
   EXPECT_FALSE(AnalyticThreePointContact(g, 0, 0).exists);
-  EXPECT_TRUE(AnalyticThreePointContact(g, 5.2 * kDeg, 0).exists);
+  EXPECT_TRUE(AnalyticThreePointContact(g, 5.2 * kRadPerDeg, 0).exists);
   // Just above theta*, A -> 0 and z_c -> -cos(theta*) sqrt(R^2 - r^2).
   const ThreePointState s = AnalyticThreePointContact(g, g.critical_tilt() + 1e-9, 0);
   ASSERT_TRUE(s.exists);

@@ -4,6 +4,7 @@
 // gradient of the contact energy (finite differences), which checks every
 // normal, edge-edge included; random drops agree with an independent sampled
 // overlap test; the Hunt-Crossley and friction laws.
+#include "pipeline/core/units.h"
 #include "pipeline/model/peg_hole_contact_points.h"
 
 #include <gtest/gtest.h>
@@ -14,9 +15,6 @@
 
 namespace msk {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180;
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Matrix3d Rot(double tx, double ty, double tz = 0) {
   PegPose p;
@@ -43,9 +41,9 @@ TEST(ContactPoints, ThreePointPoseHasExactlyItsThreeContacts) {
   const ContactParameters prm;
   const double cases[][2] = {{8, 0}, {17.3, 0}, {30, 0}, {0, -8}, {0, 24}, {-12, 9}};
   for (const auto& c : cases) {
-    SCOPED_TRACE(testing::Message() << "theta_x " << c[0] << " theta_y " << c[1]);
-    const Eigen::Matrix3d R = Rot(c[0] * kDeg, c[1] * kDeg);
-    const ThreePointState s = AnalyticThreePointContact(g, c[0] * kDeg, c[1] * kDeg);
+    SCOPED_TRACE(::testing::Message() << "theta_x " << c[0] << " theta_y " << c[1]);
+    const Eigen::Matrix3d R = Rot(c[0] * kRadPerDeg, c[1] * kRadPerDeg);
+    const ThreePointState s = AnalyticThreePointContact(g, c[0] * kRadPerDeg, c[1] * kRadPerDeg);
     ASSERT_TRUE(s.exists);
     const double h = 1e-8;
     const Eigen::Vector3d down(0, 0, -h);
@@ -142,8 +140,8 @@ TEST(ContactPoints, ElasticForceIsMinusEnergyGradient) {
   };
   std::vector<Case> cases;
   {  // three-point state, 2 um low: edge-edge and edge-side
-    const auto s = AnalyticThreePointContact(g, 17.3 * kDeg, 0);
-    cases.push_back({"three-point", Rot(17.3 * kDeg, 0), s.position + Eigen::Vector3d(0, 1e-6, -2e-6),
+    const auto s = AnalyticThreePointContact(g, 17.3 * kRadPerDeg, 0);
+    cases.push_back({"three-point", Rot(17.3 * kRadPerDeg, 0), s.position + Eigen::Vector3d(0, 1e-6, -2e-6),
                      ContactFeature::kEdgeEdge});
   }
   // Level peg standing on the top face, 1 um deep: lowest point + companions.
@@ -151,7 +149,7 @@ TEST(ContactPoints, ElasticForceIsMinusEnergyGradient) {
                    ContactFeature::kRimTopFace});
   // Tilted peg on the top face outside the mouth.
   {
-    const Eigen::Matrix3d R = Rot(4 * kDeg, 7 * kDeg);
+    const Eigen::Matrix3d R = Rot(4 * kRadPerDeg, 7 * kRadPerDeg);
     const Eigen::Vector3d a = R.col(2);
     cases.push_back({"tilted-on-face", R,
                      Eigen::Vector3d(0.09, 0.0, g.peg_radius * std::hypot(a.x(), a.y()) - 1.5e-6),
@@ -160,7 +158,7 @@ TEST(ContactPoints, ElasticForceIsMinusEnergyGradient) {
   // Peg in the bore, tilted 1 deg about x (leaning to -y): bottom rim 1 um
   // into the wall at +y, side 1 um onto the top edge at -y (two-point contact).
   {
-    const double t = 1 * kDeg, r = g.peg_radius, Rh = g.hole_radius;
+    const double t = 1 * kRadPerDeg, r = g.peg_radius, Rh = g.hole_radius;
     const double yc = Rh - r * std::cos(t) + 1e-6;               // rim's +y point at R + 1 um
     const double ya = (r - 1e-6) / std::cos(t) - Rh;             // axis crossing z = 0
     const double z = -(yc - ya) / std::tan(t);
@@ -172,8 +170,8 @@ TEST(ContactPoints, ElasticForceIsMinusEnergyGradient) {
   cases.push_back({"face-on-edge", Rot(0, 0), Eigen::Vector3d(0.02, 0, -1e-6),
                    ContactFeature::kEdgeBottomFace});
   // Peg at the hole bottom, tilted slightly, resting on its lowest rim point.
-  cases.push_back({"on-bottom", Rot(0.05 * kDeg, 0),
-                   Eigen::Vector3d(0, 0, -g.hole_depth + g.peg_radius * std::sin(0.05 * kDeg) - 1e-6),
+  cases.push_back({"on-bottom", Rot(0.05 * kRadPerDeg, 0),
+                   Eigen::Vector3d(0, 0, -g.hole_depth + g.peg_radius * std::sin(0.05 * kRadPerDeg) - 1e-6),
                    ContactFeature::kRimBottom});
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
@@ -218,7 +216,7 @@ TEST(ContactPoints, RandomDropsAgreeWithSampledOverlap) {
   std::uniform_real_distribution<double> U(0, 1);
   int tested = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const double tilt = 30 * kDeg * U(rng), dir = 2 * kPi * U(rng);
+    const double tilt = 30 * kRadPerDeg * U(rng), dir = 2 * kPi * U(rng);
     const Eigen::Matrix3d R =
         Rot(tilt * std::cos(dir), tilt * std::sin(dir), 2 * kPi * U(rng));
     const double rad = 0.006 * std::sqrt(U(rng)), ang = 2 * kPi * U(rng);
@@ -243,7 +241,7 @@ TEST(ContactPoints, RandomDropsAgreeWithSampledOverlap) {
       (detect(mid) ? lo : hi) = mid;
     }
     const double z_det = hi;
-    SCOPED_TRACE(testing::Message() << "trial " << trial << " tilt " << tilt / kDeg << " x " << x
+    SCOPED_TRACE(::testing::Message() << "trial " << trial << " tilt " << tilt / kRadPerDeg << " x " << x
                                     << " y " << y << " z_det " << z_det);
     // Never miss an overlap the samples see (scan above the first detected
     // contact); never report one where the samples see none 30 um deeper.

@@ -11,17 +11,16 @@
 
 #include <cmath>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/contact_check.h"
 
 namespace msk {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180;
-
 ContactCheckOptions Tilted(double tx_deg, double ty_deg) {
   ContactCheckOptions o;
-  o.theta_x = tx_deg * kDeg;
-  o.theta_y = ty_deg * kDeg;
+  o.theta_x = tx_deg * kRadPerDeg;
+  o.theta_y = ty_deg * kRadPerDeg;
   return o;
 }
 
@@ -212,7 +211,7 @@ TEST(ContactSimulation, RotatingPegDropsInWhenTiltPassesCriticalTilt) {
   MobilizedBody::Free peg(matter.Ground(), Transform(), body, Transform());
   PegHoleContact* contact = AddPegHoleContact(forces, peg, Transform(), Transform(), g, prm);
   Force::ConstantForce(forces, peg, Vec3(0, 0, L), Vec3(0, 0, -20));
-  const double theta0 = 17.3 * kDeg, K = 50, I = m * (3 * r * r + L * L) / 12 + m * L * L / 4;
+  const double theta0 = 17.3 * kRadPerDeg, K = 50, I = m * (3 * r * r + L * L) / 12 + m * L * L / 4;
   Force::Custom(forces, new TiltServo(peg, K, 2 * std::sqrt(K * I), theta0, 2.0));
   system.realizeTopology();
   State state = system.getDefaultState();
@@ -232,8 +231,8 @@ TEST(ContactSimulation, RotatingPegDropsInWhenTiltPassesCriticalTilt) {
     const ContactReport rep = contact->Evaluate(st);
     const double tilt = std::acos(std::cos(rep.pose.theta_x) * std::cos(rep.pose.theta_y));
     // Above theta*, no deeper than the three-point state allows (z_c >= -3.34 mm).
-    if (tilt > g.critical_tilt() + 0.5 * kDeg) {
-      EXPECT_GT(rep.pose.z, -3.4e-3) << "t " << st.getTime() << " tilt " << tilt / kDeg;
+    if (tilt > g.critical_tilt() + 0.5 * kRadPerDeg) {
+      EXPECT_GT(rep.pose.z, -3.4e-3) << "t " << st.getTime() << " tilt " << tilt / kRadPerDeg;
     }
     const double rim_top = rep.pose.z + r * std::sin(tilt);
     if (t_entry < 0 && rim_top < -0.5e-3) {
@@ -243,10 +242,10 @@ TEST(ContactSimulation, RotatingPegDropsInWhenTiltPassesCriticalTilt) {
     if (rep.pose.z < -0.03) break;  // 30 mm deep: inserted
   }
   ASSERT_GT(t_entry, 0) << "never passed the mouth";
-  RecordProperty("tilt_at_entry_deg", std::to_string(tilt_at_entry / kDeg));
+  RecordProperty("tilt_at_entry_deg", std::to_string(tilt_at_entry / kRadPerDeg));
   RecordProperty("t_entry_s", std::to_string(t_entry));
   EXPECT_LT(tilt_at_entry, g.critical_tilt());
-  EXPECT_GT(tilt_at_entry, g.critical_tilt() - 2.5 * kDeg);
+  EXPECT_GT(tilt_at_entry, g.critical_tilt() - 2.5 * kRadPerDeg);
   const Vec3 p = peg.getBodyOriginLocation(integ.getState());
   EXPECT_LT(p[2], -0.03);
   EXPECT_LT(std::hypot(p[0], p[1]), g.clearance() + 1e-5);  // inside the bore
@@ -271,8 +270,8 @@ TEST(ContactSimulation, ForceElementWorksOnAnyBodyAndFrames) {
   State state = system.getDefaultState();
 
   PegPose pose;
-  pose.theta_x = 17.3 * kDeg;
-  pose.theta_y = 2 * kDeg;
+  pose.theta_x = 17.3 * kRadPerDeg;
+  pose.theta_y = 2 * kRadPerDeg;
   pose.theta_z = 0.7;
   const ThreePointState s = AnalyticThreePointContact(g, pose.theta_x, pose.theta_y);
   pose.x = s.position.x();

@@ -15,12 +15,14 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/model/moment_arm_sweep.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using testing::ShippedArm;
 
 // The one jump left, documented in docs/model.md §9: below ~17° of elbow
 // flexion in supination (the curve elbow ≈ 0.21·(−10° − pro_sup)) the taut
@@ -34,19 +36,14 @@ const KnownJump kKnownJumps[] = {
     {"ECRL", -1, 18, -8, "the +x taut string over Elbow_PT_ECRL ends (fold) at low flexion in supination"},
 };
 
-const Arm& DefaultArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
-
 void ExpectNoJumps(const Vector5d& base, const std::string& label) {
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   for (int k = 0; k < 5; ++k) {
     MomentArmSweepOptions o;
     o.coordinate = k;
     o.from = arm.spec().coordinates[k].range_min;
     o.to = arm.spec().coordinates[k].range_max;
-    o.step = 0.5 * kDeg;
+    o.step = 0.5 * kRadPerDeg;
     o.base = base;
     const MomentArmSweep sw = SweepMomentArms(arm, o);
     // A step of a known jump's muscle and coordinate that starts inside its
@@ -61,27 +58,27 @@ void ExpectNoJumps(const Vector5d& base, const std::string& label) {
           bool known = false;
           for (const auto& kj : kKnownJumps)
             known |= names[i] == kj.muscle && (kj.coordinate == c || kj.coordinate < 0) &&
-                     q[1] <= kj.elbow_max_deg * kDeg && q[2] <= kj.pro_sup_max_deg * kDeg;
+                     q[1] <= kj.elbow_max_deg * kRadPerDeg && q[2] <= kj.pro_sup_max_deg * kRadPerDeg;
           const double d = std::abs(sw.R[j + 1](i, c) - sw.R[j](i, c));
           if (!known && d > worst.value) worst = {d, i, c, static_cast<int>(j)};
         }
     }
     EXPECT_LE(worst.value, 0.001) << label << ": " << arm.muscle_names()[worst.muscle] << " about "
                                   << kArmCoordinateNames[worst.coordinate] << " jumps " << worst.value * 1000
-                                  << " mm between " << sw.q[worst.sample] / kDeg << " and "
-                                  << sw.q[worst.sample + 1] / kDeg << " deg of " << kArmCoordinateNames[k];
+                                  << " mm between " << sw.q[worst.sample] / kRadPerDeg << " and "
+                                  << sw.q[worst.sample + 1] / kRadPerDeg << " deg of " << kArmCoordinateNames[k];
   }
 }
 
 TEST(MomentArmJumps, NoneFromTheTaskPosture) {
   Vector5d q;
-  q << -43 * kDeg, 35 * kDeg, 28 * kDeg, -3 * kDeg, 50 * kDeg;
+  q << -43 * kRadPerDeg, 35 * kRadPerDeg, 28 * kRadPerDeg, -3 * kRadPerDeg, 50 * kRadPerDeg;
   ExpectNoJumps(q, "task posture");
 }
 
 TEST(MomentArmJumps, NoneFromTheInsertionPosture) {
   Vector5d q;
-  for (int k = 0; k < 5; ++k) q[k] = DefaultArm().spec().insertion_posture[k];
+  for (int k = 0; k < 5; ++k) q[k] = ShippedArm().spec().insertion_posture[k];
   ExpectNoJumps(q, "insertion posture");
 }
 
@@ -94,7 +91,7 @@ TEST(MomentArmJumps, NoneFromAGridOverTheRanges) {
       for (double ps : {-90.0, 0.0, 90.0}) {
         const bool odd = (n++ % 2) != 0;
         Vector5d q;
-        q << sh * kDeg, el * kDeg, ps * kDeg, (odd ? 25.0 : -10.0) * kDeg, (odd ? 70.0 : -70.0) * kDeg;
+        q << sh * kRadPerDeg, el * kRadPerDeg, ps * kRadPerDeg, (odd ? 25.0 : -10.0) * kRadPerDeg, (odd ? 70.0 : -70.0) * kRadPerDeg;
         ExpectNoJumps(q, "posture " + std::to_string(sh) + ", " + std::to_string(el) + ", " + std::to_string(ps));
       }
 }
@@ -102,13 +99,13 @@ TEST(MomentArmJumps, NoneFromAGridOverTheRanges) {
 TEST(MomentArmJumps, TheKnownJumpIsReal) {
   // The documented ECRL jump is where the table says: elbow swept at pro_sup
   // −60°, the elbow moment arm changes by > 5 mm in one step near 10.75°.
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   MomentArmSweepOptions o;
   o.coordinate = 1;
   o.from = 0;
-  o.to = 30 * kDeg;
-  o.step = 0.5 * kDeg;
-  o.base << -43 * kDeg, 0, -60 * kDeg, -3 * kDeg, 50 * kDeg;
+  o.to = 30 * kRadPerDeg;
+  o.step = 0.5 * kRadPerDeg;
+  o.base << -43 * kRadPerDeg, 0, -60 * kRadPerDeg, -3 * kRadPerDeg, 50 * kRadPerDeg;
   const MomentArmSweep sw = SweepMomentArms(arm, o);
   int ecrl = -1;
   for (int i = 0; i < arm.num_muscles(); ++i)
@@ -116,7 +113,7 @@ TEST(MomentArmJumps, TheKnownJumpIsReal) {
   double worst = 0, at = -1;
   for (size_t j = 0; j + 1 < sw.q.size(); ++j) {
     const double d = std::abs(sw.R[j + 1](ecrl, 1) - sw.R[j](ecrl, 1));
-    if (d > worst) worst = d, at = sw.q[j] / kDeg;
+    if (d > worst) worst = d, at = sw.q[j] / kRadPerDeg;
   }
   EXPECT_GT(worst, 0.005);
   EXPECT_GT(at, 9.0);

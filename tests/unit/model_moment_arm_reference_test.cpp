@@ -16,13 +16,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/arm.h"
 #include "pipeline/model/spec_to_simbody.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using testing::ShippedArm;
 
 // Joint ranges the comparison covers [deg]. "movements": the span of q_d over
 // the approach, theta_x and theta_y movements of `make demo` (out/movements.h5,
@@ -124,13 +126,8 @@ double Evaluate(const Entry& e, const Vector5d& q, double flexion_scale_override
   return e.output_scale * r;
 }
 
-const Arm& DefaultArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
-
 int MuscleIndex(const std::string& name) {
-  const auto names = DefaultArm().muscle_names();
+  const auto names = ShippedArm().muscle_names();
   for (size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return static_cast<int>(i);
   ADD_FAILURE() << "no muscle " << name;
@@ -145,7 +142,7 @@ const Exception* FindException(const Ranges& r, const Entry& e) {
 
 // 3⁵ grid over the ranges: every entry within max(20 %, 2 mm) or its exception's bound.
 void ExpectWithinTolerance(const Ranges& r) {
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   std::map<std::string, double> worst;  // per entry: max |msk − ref| [m]
   int checked = 0;
@@ -156,7 +153,7 @@ void ExpectWithinTolerance(const Ranges& r) {
           for (int i4 = 0; i4 < 3; ++i4) {
             const int idx[5] = {i0, i1, i2, i3, i4};
             Vector5d q;
-            for (int k = 0; k < 5; ++k) q[k] = (r.lo[k] + idx[k] * (r.hi[k] - r.lo[k]) / 2) * kDeg;
+            for (int k = 0; k < 5; ++k) q[k] = (r.lo[k] + idx[k] * (r.hi[k] - r.lo[k]) / 2) * kRadPerDeg;
             arm.SetQ(s, q);
             const Eigen::MatrixXd R = arm.MomentArms(s);
             for (const auto& e : LoadReference().entries) {
@@ -165,7 +162,7 @@ void ExpectWithinTolerance(const Ranges& r) {
               const Exception* x = FindException(r, e);
               const double tol = x ? x->bound : std::max(0.2 * std::abs(ref), 0.002);
               EXPECT_LE(diff, tol) << r.name << ": " << e.muscle << " about " << e.coordinate
-                                   << " at q = " << (q / kDeg).transpose() << " deg: msk " << ours * 1000
+                                   << " at q = " << (q / kRadPerDeg).transpose() << " deg: msk " << ours * 1000
                                    << " mm, reference " << ref * 1000 << " mm"
                                    << (x ? std::string(" (exception: ") + x->reason + ")" : "");
               double& w = worst[e.muscle + " " + e.coordinate];
@@ -197,7 +194,7 @@ TEST(MomentArmReference, WithinTwentyPercentOrTwoMillimetresOverTheTrialRanges) 
 TEST(MomentArmReference, ExceptionsAreRealExceptions) {
   // Each listed exception does exceed max(20 %, 2 mm) somewhere in its
   // ranges (3⁵ grid); otherwise it should be taken off the list.
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   for (const auto& x : kExceptions) {
     double worst = -1;
@@ -206,7 +203,7 @@ TEST(MomentArmReference, ExceptionsAreRealExceptions) {
       for (int n = 0; n < 243; ++n) {
         Vector5d q;
         for (int k = 0, m = n; k < 5; ++k, m /= 3)
-          q[k] = (x.ranges->lo[k] + (m % 3) * (x.ranges->hi[k] - x.ranges->lo[k]) / 2) * kDeg;
+          q[k] = (x.ranges->lo[k] + (m % 3) * (x.ranges->hi[k] - x.ranges->lo[k]) / 2) * kRadPerDeg;
         arm.SetQ(s, q);
         const double ref = Evaluate(e, q), ours = arm.MomentArms(s)(MuscleIndex(e.muscle), CoordinateIndex(e.coordinate));
         worst = std::max(worst, std::abs(ours - ref) - std::max(0.2 * std::abs(ref), 0.002));
@@ -224,17 +221,17 @@ TEST(MomentArmReference, ExceptionsAreRealExceptions) {
 TEST(MomentArmReference, CadaverPeaksOfTheShoulderAndBiarticularMuscles) {
   std::ifstream in(std::string(MSK_SOURCE_DIR) + "/datasets/reference/moment_arm_peaks_cadaver.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   int n = 0;
   for (const auto& e : j["entries"]) {
     const int i = MuscleIndex(e["muscle"]), c = CoordinateIndex(e["coordinate"]);
     const int k = CoordinateIndex(e["sweep"]["coordinate"]);
     Vector5d q;
-    for (int m = 0; m < 5; ++m) q[m] = e["base_deg"][m].get<double>() * kDeg;
+    for (int m = 0; m < 5; ++m) q[m] = e["base_deg"][m].get<double>() * kRadPerDeg;
     double peak = 0;
     for (double a = e["sweep"]["from_deg"].get<double>(); a <= e["sweep"]["to_deg"].get<double>() + 1e-9; a += 1) {
-      q[k] = a * kDeg;
+      q[k] = a * kRadPerDeg;
       arm.SetQ(s, q);
       const double r = arm.MomentArms(s)(i, c);
       if (std::abs(r) > std::abs(peak)) peak = r;
@@ -257,8 +254,8 @@ TEST(MomentArmReference, HalfAngleReadingOfTheWristTerms) {
   // issue 11); the half-angle (radiocarpal) reading gives −3.3 and −3.3, next
   // to msk's. At neutral flexion both readings are the same polynomial.
   Vector5d q;
-  q << -43 * kDeg, 35 * kDeg, 28 * kDeg, -3 * kDeg, 50 * kDeg;
-  const Arm& arm = DefaultArm();
+  q << -43 * kRadPerDeg, 35 * kRadPerDeg, 28 * kRadPerDeg, -3 * kRadPerDeg, 50 * kRadPerDeg;
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   arm.SetQ(s, q);
   const Eigen::MatrixXd R = arm.MomentArms(s);
@@ -434,9 +431,9 @@ std::vector<Vector5d> TrialWristGrid() {
   for (int i = 0; i < 7; ++i)
     for (int j = 0; j < 9; ++j) {
       Vector5d q;
-      q << -43 * kDeg, 35 * kDeg, 28 * kDeg, 0, 0;
-      q[3] = (kTrials.lo[3] + i * (kTrials.hi[3] - kTrials.lo[3]) / 6) * kDeg;
-      q[4] = (kTrials.lo[4] + j * (kTrials.hi[4] - kTrials.lo[4]) / 8) * kDeg;
+      q << -43 * kRadPerDeg, 35 * kRadPerDeg, 28 * kRadPerDeg, 0, 0;
+      q[3] = (kTrials.lo[3] + i * (kTrials.hi[3] - kTrials.lo[3]) / 6) * kRadPerDeg;
+      q[4] = (kTrials.lo[4] + j * (kTrials.hi[4] - kTrials.lo[4]) / 8) * kRadPerDeg;
       out.push_back(q);
     }
   return out;
@@ -447,7 +444,7 @@ TEST(MomentArmReference, EcuFollowsTheSourcesOwnTorusConstruction) {
   // trials' wrist ranges: within max(20 %, 2 mm), the reference test's
   // tolerance. (The ring leaves out the tube's rounding: 1.1–1.4 mm at worst,
   // in extension.)
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   const SourceEcu e = LoadSourceEcu();
   double worst[2] = {0, 0};
@@ -458,7 +455,7 @@ TEST(MomentArmReference, EcuFollowsTheSourcesOwnTorusConstruction) {
     for (int k = 0; k < 2; ++k) {
       const double ours = R(e.muscle, 3 + k), diff = std::abs(ours - src[k]);
       EXPECT_LE(diff, std::max(0.2 * std::abs(src[k]), 0.002))
-          << "ECU about " << kArmCoordinateNames[3 + k] << " at q = " << (q / kDeg).transpose() << " deg: msk "
+          << "ECU about " << kArmCoordinateNames[3 + k] << " at q = " << (q / kRadPerDeg).transpose() << " deg: msk "
           << ours * 1000 << " mm, source construction " << src[k] * 1000 << " mm";
       worst[k] = std::max(worst[k], diff);
     }
@@ -474,7 +471,7 @@ TEST(MomentArmReference, TheEcuExceptionIsTheSourcesOwnGap) {
   // regression (of the Holzbaur 2005 model) does not describe the path of
   // the source file there. Its two ECU wrist curves are consistent with one
   // length function (docs/model.md §9), so this is not a fitting artefact.
-  const Arm& arm = DefaultArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s = arm.DefaultState();
   const SourceEcu e = LoadSourceEcu();
   for (int k = 0; k < 2; ++k) {
@@ -492,10 +489,10 @@ TEST(MomentArmReference, TheEcuExceptionIsTheSourcesOwnGap) {
     const double tol = std::max(0.2 * std::abs(r), 0.002);
     EXPECT_GT(worst, tol) << "ECU about " << kArmCoordinateNames[3 + k] << " is within tolerance: drop the exception";
     EXPECT_GT(std::abs(src - r), tol) << "the source's construction meets the regression at q = "
-                                      << (at / kDeg).transpose() << " deg: the gap would be msk's";
+                                      << (at / kRadPerDeg).transpose() << " deg: the gap would be msk's";
     EXPECT_GT(std::abs(src - r), 0.7 * worst);
     std::printf("ECU about %s at q = (%.1f, %.1f) deg: regression %.1f mm, msk %.1f mm, source construction %.1f mm\n",
-                kArmCoordinateNames[3 + k], at[3] / kDeg, at[4] / kDeg, r * 1000, ours * 1000, src * 1000);
+                kArmCoordinateNames[3 + k], at[3] / kRadPerDeg, at[4] / kRadPerDeg, r * 1000, ours * 1000, src * 1000);
   }
 }
 

@@ -13,13 +13,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/arm.h"
 #include "pipeline/model/coordinate_function.h"
 
 namespace msk {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(CoordinateFunction, PiecewiseLinearIsItsChordsAndContinuesWithTheEndSlopes) {
   const CoordinateFunction f({CoordinateFunctionType::kPiecewiseLinear, {-1.0, 0.0, 2.0}, {0.0, 1.0, 0.0}});

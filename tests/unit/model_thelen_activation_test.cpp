@@ -9,18 +9,10 @@
 #include <functional>
 
 #include "pipeline/model/thelen_muscle.h"
+#include "tests/common/thelen_sample.h"
 
 namespace msk {
 namespace {
-
-ThelenParameters Sample() {
-  ThelenParameters p;
-  p.max_isometric_force = 500.0;
-  p.optimal_fiber_length = 0.1;
-  p.tendon_slack_length = 0.2;
-  p.pennation_angle_at_optimal = 0.0;
-  return p;
-}
 
 // Classic RK4 on ȧ = ActivationDerivative(u, a); returns a(t_end).
 double Integrate(double u, double a0, double t_end, double dt, const ThelenParameters& p,
@@ -40,7 +32,7 @@ double Integrate(double u, double a0, double t_end, double dt, const ThelenParam
 }
 
 TEST(ThelenActivation, RateMatchesEquation) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   for (double a = 0.01; a <= 1.0; a += 0.07) {
     for (double u = 0.01; u <= 1.0; u += 0.09) {
       const double tau = u > a ? 0.015 * (0.5 + 1.5 * a) : 0.050 / (0.5 + 1.5 * a);
@@ -51,7 +43,7 @@ TEST(ThelenActivation, RateMatchesEquation) {
 }
 
 TEST(ThelenActivation, ClampsActivationAndExcitationToMinimumAndOne) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   // a below a_min behaves as a_min; u below a_min as a_min: no drive below a_min.
   EXPECT_EQ(ActivationDerivative(0.0, 0.01, p), 0.0);
   EXPECT_EQ(ActivationDerivative(-1.0, 0.01, p), 0.0);
@@ -80,7 +72,7 @@ double DeactivationTime(double u, double a0, double a, double td) {
 }
 
 TEST(ThelenActivation, StepResponseMatchesAnalyticSolution) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   double worst = 0;
   // Full activation step 0.01 → 1 and a partial one 0.2 → 0.6.
   for (auto [u, a0] : {std::pair{1.0, 0.01}, std::pair{0.6, 0.2}}) {
@@ -112,7 +104,7 @@ double TimeToOneTimeConstant(double u, double a0, const ThelenParameters& p) {
 }
 
 TEST(ThelenActivation, SmallStepTimeConstants) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   for (double a0 : {0.05, 0.3, 0.7}) {
     const double d = 1e-5;
     const double up = TimeToOneTimeConstant(a0 + d, a0, p);
@@ -123,7 +115,7 @@ TEST(ThelenActivation, SmallStepTimeConstants) {
 }
 
 TEST(ThelenActivation, TimeConstantsFollowParameters) {
-  ThelenParameters p = Sample();
+  ThelenParameters p = testing::SampleMuscle();
   p.activation_time_constant = 0.01;
   p.deactivation_time_constant = 0.04;
   p.minimum_activation = 0.02;

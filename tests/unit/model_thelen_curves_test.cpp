@@ -10,17 +10,14 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/model/thelen_muscle.h"
+#include "tests/common/thelen_sample.h"
 
 namespace msk {
 namespace {
 
-ThelenParameters Sample() {
-  ThelenParameters p;
+ThelenParameters PennatedSample() {
+  ThelenParameters p = testing::SampleMuscle(0.2);
   p.name = "TEST";
-  p.max_isometric_force = 500.0;
-  p.optimal_fiber_length = 0.1;
-  p.tendon_slack_length = 0.2;
-  p.pennation_angle_at_optimal = 0.2;
   return p;
 }
 
@@ -45,7 +42,7 @@ TEST(ThelenParameters, DefaultsAreOpenSim4Thelen2003Muscle) {
   EXPECT_TRUE(std::isnan(p.max_isometric_force));  // per-muscle values must be set
 }
 
-TEST(ThelenParameters, ValidAcceptsSample) { EXPECT_NO_THROW(Sample().validate()); }
+TEST(ThelenParameters, ValidAcceptsSample) { EXPECT_NO_THROW(PennatedSample().validate()); }
 
 TEST(ThelenParameters, ValidateNamesTheBadField) {
   struct Case {
@@ -78,7 +75,7 @@ TEST(ThelenParameters, ValidateNamesTheBadField) {
       {"maximum_pennation_angle", [](ThelenParameters& p) { p.maximum_pennation_angle = 0.0; }},
   };
   for (const Case& c : cases) {
-    ThelenParameters p = Sample();
+    ThelenParameters p = PennatedSample();
     c.spoil(p);
     try {
       p.validate("arm16.json", "/muscles/3");
@@ -91,7 +88,7 @@ TEST(ThelenParameters, ValidateNamesTheBadField) {
 }
 
 TEST(ThelenCurves, ActiveForceLengthClosedFormAndKnownPoints) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = PennatedSample();
   EXPECT_EQ(ActiveForceLength(1.0, p), 1.0);
   // f_L(1 ± sqrt(γ)) = 1/e.
   EXPECT_NEAR(ActiveForceLength(1.0 + std::sqrt(0.45), p), std::exp(-1.0), 1e-15);
@@ -104,7 +101,7 @@ TEST(ThelenCurves, ActiveForceLengthClosedFormAndKnownPoints) {
 }
 
 TEST(ThelenCurves, PassiveForceLengthClosedFormAndKnownPoints) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = PennatedSample();
   EXPECT_EQ(PassiveForceLength(1.0, p), 0.0);
   EXPECT_EQ(PassiveForceLength(0.7, p), 0.0);
   EXPECT_NEAR(PassiveForceLength(1.0 + 0.6, p), 1.0, 1e-14);  // f_PE(1 + e0M) = 1
@@ -118,7 +115,7 @@ TEST(ThelenCurves, PassiveForceLengthClosedFormAndKnownPoints) {
 }
 
 TEST(ThelenCurves, TendonForceStrainKnownPoints) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = PennatedSample();
   const double e0 = 0.04, e3 = std::exp(3.0);
   const double etoe = 99 * e0 * e3 / (166 * e3 - 67);
   const double klin = 0.67 / (e0 - etoe);
@@ -138,7 +135,7 @@ TEST(ThelenCurves, TendonForceStrainKnownPoints) {
 }
 
 TEST(ThelenCurves, TendonIsC1AtToeStrain) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = PennatedSample();
   const double etoe = p.tendon_toe_strain();
   const double d = 1e-9;
   // Value: both sides meet (difference is the O(d) slope term only).
@@ -153,7 +150,7 @@ TEST(ThelenCurves, TendonIsC1AtToeStrain) {
 }
 
 TEST(ThelenCurves, TendonStrainFromForceRoundTrip) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = PennatedSample();
   EXPECT_EQ(TendonStrainFromForce(0.0, p), 0.0);
   EXPECT_EQ(TendonStrainFromForce(-3.0, p), 0.0);
   for (double f = 1e-6; f < 3.0; f *= 1.37) {
@@ -164,7 +161,7 @@ TEST(ThelenCurves, TendonStrainFromForceRoundTrip) {
 }
 
 TEST(ThelenCurves, AnalyticDerivativesMatchCentralDifferences) {
-  ThelenParameters p = Sample();
+  ThelenParameters p = PennatedSample();
   const double h = 1e-6;
   for (double x = 0.3; x < 1.9; x += 0.0371) {
     const double fd = CentralDifference([&](double s) { return ActiveForceLength(s, p); }, x, h);
@@ -198,7 +195,7 @@ TEST(ThelenCurves, AnalyticDerivativesMatchCentralDifferences) {
 }
 
 TEST(ThelenPennation, ConstantThicknessAndClamp) {
-  ThelenParameters p = Sample();
+  ThelenParameters p = PennatedSample();
   const double h = p.optimal_fiber_length * std::sin(0.2);
   EXPECT_NEAR(p.parallelogram_height(), h, 1e-17);
   EXPECT_NEAR(PennationAngle(p.optimal_fiber_length, p), 0.2, 1e-15);

@@ -9,18 +9,10 @@
 #include <vector>
 
 #include "pipeline/model/thelen_muscle.h"
+#include "tests/common/thelen_sample.h"
 
 namespace msk {
 namespace {
-
-ThelenParameters Sample() {
-  ThelenParameters p;
-  p.max_isometric_force = 500.0;
-  p.optimal_fiber_length = 0.1;
-  p.tendon_slack_length = 0.2;
-  p.pennation_angle_at_optimal = 0.0;
-  return p;
-}
 
 // docs/method.md §1 literally: v̂ = (0.25 + 0.75a)(F − a f_L)/b with the two b's, and
 // the linear extrapolation (value and slope at the joint, slope by the
@@ -44,7 +36,7 @@ const std::vector<double> kActivations = {0.01, 0.05, 0.2, 0.5, 0.8, 1.0};
 const std::vector<double> kForceLength = {0.05, 0.3, 0.7, 1.0};
 
 TEST(ThelenForceVelocity, KnownPoints) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   for (double a : kActivations) {
     const double c = 0.25 + 0.75 * a;
     EXPECT_EQ(ForceVelocity(a, 0.0, p), 1.0) << a;           // f_V(0) = 1
@@ -60,7 +52,7 @@ TEST(ThelenForceVelocity, KnownPoints) {
 }
 
 TEST(ThelenForceVelocity, InverseMatchesMethodTextOnAllBranches) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   for (double a : kActivations) {
     for (double fl : kForceLength) {
       const double afl = a * fl;
@@ -75,7 +67,7 @@ TEST(ThelenForceVelocity, InverseMatchesMethodTextOnAllBranches) {
 }
 
 TEST(ThelenForceVelocity, RoundTripVelocityToForceToVelocity) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   int extrapolated_short = 0, extrapolated_long = 0;
   for (double a : kActivations) {
     const double c = 0.25 + 0.75 * a;
@@ -96,7 +88,7 @@ TEST(ThelenForceVelocity, RoundTripVelocityToForceToVelocity) {
 }
 
 TEST(ThelenForceVelocity, RoundTripForceToVelocityToForce) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   for (double a : kActivations) {
     for (double fl : kForceLength) {
       const double afl = a * fl;
@@ -110,7 +102,7 @@ TEST(ThelenForceVelocity, RoundTripForceToVelocityToForce) {
 }
 
 TEST(ThelenForceVelocity, ContinuousAtEveryJointAndC1AtExtrapolationJoints) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   const double d = 1e-12;  // a jump would be O(c); the slope contributes < 1e-11
   for (double a : kActivations) {
     const double fl = 0.7, afl = a * fl;
@@ -135,7 +127,7 @@ TEST(ThelenForceVelocity, ContinuousAtEveryJointAndC1AtExtrapolationJoints) {
 }
 
 TEST(ThelenForceVelocity, LengtheningApproachesFlenAsymptote) {
-  ThelenParameters p = Sample();
+  ThelenParameters p = testing::SampleMuscle();
   // Default threshold: the Thelen branch stays below F_len, reaches 0.95 F_len at
   // the joint and is then continued linearly (may exceed F_len, as in OpenSim).
   const double a = 0.6;
@@ -162,7 +154,7 @@ TEST(ThelenForceVelocity, LengtheningApproachesFlenAsymptote) {
 }
 
 TEST(ThelenForceVelocity, AnalyticDerivativesMatchCentralDifferences) {
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   for (double a : kActivations) {
     const double c = 0.25 + 0.75 * a;
     for (double v = -1.9; v < 1.9; v += 0.0231) {
@@ -190,7 +182,7 @@ TEST(ThelenForceVelocity, AnalyticDerivativesMatchCentralDifferences) {
 
 TEST(ThelenForceVelocity, ForceVelocityIndependentOfForceLength) {
   // v̂(F) depends on F only through F/(a f_L), so f_V(v̂; a) has no f_L.
-  const ThelenParameters p = Sample();
+  const ThelenParameters p = testing::SampleMuscle();
   for (double a : kActivations) {
     for (double q : {-0.3, 0.2, 0.9, 1.2, 1.5}) {
       const double v1 = ForceVelocityInverse(a, 0.05, q * a * 0.05, p);

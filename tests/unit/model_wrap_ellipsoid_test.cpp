@@ -16,13 +16,13 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/model/wrap_ellipsoid.h"
 
 namespace msk {
 namespace {
 
 using SimTK::Vec3;
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(WrapEllipsoid, SphereIsTheGreatCircleWrap) {
   const SimTK::Transform X(SimTK::Rotation(0.3, SimTK::XAxis), Vec3(0.01, -0.02, 0.005));

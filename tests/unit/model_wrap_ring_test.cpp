@@ -10,13 +10,13 @@
 
 #include <cmath>
 
+#include "pipeline/core/units.h"
 #include "pipeline/model/muscle_path.h"
 
 namespace msk {
 namespace {
 
 using SimTK::Vec3;
-constexpr double kPi = 3.14159265358979323846;
 
 // A ring frame that is not the identity, so that frames are exercised.
 SimTK::Transform RingFrame() {

@@ -8,12 +8,11 @@
 #include <set>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/units.h"
 #include "pipeline/sim/sweep_grid.h"
 
 namespace msk {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kR = 0.0375, kHole = 0.03765;
 const std::string kCi = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/ci.json";
 const std::string kPaper = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/paper.json";
@@ -21,12 +20,12 @@ const std::string kPaper = std::string(MSK_SOURCE_DIR) + "/datasets/experiments/
 TEST(StartPose, TiltAboutXPutsTheLowestRimPointOnTheLeaningSide) {
   // A tilt of θ about x with the lowest rim point towards −y: θx = θ, θy = 0, and the bottom
   // centre r·cos θ beyond the lowest point along +y.
-  const StartGeometry g{20 * kDeg, -90 * kDeg, {0.01, -0.005}, 0.004};
+  const StartGeometry g{20 * kRadPerDeg, -90 * kRadPerDeg, {0.01, -0.005}, 0.004};
   const auto pose = StartPose(g, kR);
   EXPECT_NEAR(pose[0], 0.01, 1e-15);
-  EXPECT_NEAR(pose[1], -0.005 + kR * std::cos(20 * kDeg), 1e-15);
-  EXPECT_NEAR(pose[2], 0.004 + kR * std::sin(20 * kDeg), 1e-15);
-  EXPECT_NEAR(pose[3], 20 * kDeg, 1e-15);
+  EXPECT_NEAR(pose[1], -0.005 + kR * std::cos(20 * kRadPerDeg), 1e-15);
+  EXPECT_NEAR(pose[2], 0.004 + kR * std::sin(20 * kRadPerDeg), 1e-15);
+  EXPECT_NEAR(pose[3], 20 * kRadPerDeg, 1e-15);
   EXPECT_NEAR(pose[4], 0.0, 1e-15);
   EXPECT_EQ(pose[5], 0.0);
 }
@@ -34,7 +33,7 @@ TEST(StartPose, TiltAboutXPutsTheLowestRimPointOnTheLeaningSide) {
 TEST(StartPose, DescribeStartInvertsItForAnyDirection) {
   for (double tilt : {5.0, 17.3, 30.0, 44.0})
     for (double dir : {-179.0, -89.0, 0.0, 37.0, 90.0, 180.0}) {
-      const StartGeometry g{tilt * kDeg, dir * kDeg, {-0.02, 0.03}, 0.0115};
+      const StartGeometry g{tilt * kRadPerDeg, dir * kRadPerDeg, {-0.02, 0.03}, 0.0115};
       const StartGeometry back = DescribeStart(StartPose(g, kR), kR);
       EXPECT_NEAR(back.tilt, g.tilt, 1e-12) << tilt << " " << dir;
       EXPECT_NEAR(std::remainder(back.direction - g.direction, 2 * M_PI), 0.0, 1e-12) << tilt << " " << dir;
@@ -47,12 +46,12 @@ TEST(StartPose, ThePapersStartHasItsLowestPointInsideTheMouth) {
   // (−22.9, 35.8, 22.7) mm, (17.3°, 0.3°): the rim's lowest point lies r·cos(17.3°) = 35.8 mm
   // from the axis towards −y, i.e. at y ≈ 0, 22 mm from the hole axis (docs/method.md §6).
   Eigen::Matrix<double, 6, 1> pose;
-  pose << -0.0229, 0.0358, 0.0227, 17.3 * kDeg, 0.3 * kDeg, 0;
+  pose << -0.0229, 0.0358, 0.0227, 17.3 * kRadPerDeg, 0.3 * kRadPerDeg, 0;
   const StartGeometry g = DescribeStart(pose, kR);
-  EXPECT_NEAR(g.tilt, std::acos(std::cos(17.3 * kDeg) * std::cos(0.3 * kDeg)), 1e-12);
-  EXPECT_NEAR(g.direction / kDeg, -89.0, 0.05);
+  EXPECT_NEAR(g.tilt, std::acos(std::cos(17.3 * kRadPerDeg) * std::cos(0.3 * kRadPerDeg)), 1e-12);
+  EXPECT_NEAR(g.direction / kRadPerDeg, -89.0, 0.05);
   EXPECT_NEAR(g.lowest_point.y(), 0.0, 1e-4);
-  EXPECT_NEAR(g.lowest_point.x(), -0.0229 + kR * std::cos(g.tilt) * std::sin(0.3 * kDeg) / std::sin(g.tilt), 1e-12);
+  EXPECT_NEAR(g.lowest_point.x(), -0.0229 + kR * std::cos(g.tilt) * std::sin(0.3 * kRadPerDeg) / std::sin(g.tilt), 1e-12);
   EXPECT_LT(g.lowest_point.norm(), kHole);
   EXPECT_NEAR(g.lowest_height, 0.0227 - kR * std::sin(g.tilt), 1e-15);
 }

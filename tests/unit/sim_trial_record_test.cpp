@@ -7,17 +7,15 @@
 #include <vector>
 
 #include "pipeline/sim/trial_simulator.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-const Arm& TheArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
+using testing::ShippedArm;
 
 TEST(TrialRecord, RowsAreWhatTheControllerSaw) {
-  const Arm& arm = TheArm();
+  const Arm& arm = ShippedArm();
   SimTK::State s0 = arm.DefaultState();
   arm.SetExcitations(s0, Eigen::VectorXd::Constant(arm.num_muscles(), 0.05));
   TrialOptions opt;

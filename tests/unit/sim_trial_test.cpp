@@ -7,17 +7,15 @@
 #include <cmath>
 
 #include "pipeline/sim/trial_simulator.h"
+#include "tests/common/shipped_arm.h"
 
 namespace msk {
 namespace {
 
-const Arm& TheArm() {
-  static const Arm arm(LoadModelSpec(DefaultModelPath()));
-  return arm;
-}
+using testing::ShippedArm;
 
 TEST(RunTrial, CallsControllerAtFixedRateAndRecords) {
-  const Arm& arm = TheArm();
+  const Arm& arm = ShippedArm();
   const SimTK::State s0 = arm.DefaultState();
   TrialOptions opt;
   opt.duration = 0.05;
@@ -43,7 +41,7 @@ TEST(RunTrial, CallsControllerAtFixedRateAndRecords) {
 }
 
 TEST(RunTrial, StopsWhenAskedAndIsDeterministic) {
-  const Arm& arm = TheArm();
+  const Arm& arm = ShippedArm();
   const SimTK::State s0 = arm.DefaultState();
   TrialOptions opt;
   opt.duration = 0.1;
