@@ -26,7 +26,8 @@ STAGE_ARGS := --model $(MODEL) --experiment $(EXPERIMENT) --threads $(THREADS)
 have = $(wildcard stages/msk-$(1)/main.cpp)
 
 .PHONY: all deps build test test-unit test-integration test-regression demo bench clean \
-        movements cmc synergies trials report docs sweep reference reference-trials sanitize
+        movements cmc synergies trials report docs sweep reference reference-trials sanitize \
+        build-by-file
 
 all: build
 
@@ -198,6 +199,14 @@ reference-trials: build
 # in its own build directory, at -O1 with Eigen's asserts on (never NDEBUG: Simbody,
 # CMakeLists.txt). Any report fails the test that triggered it: UBSan halts on the first
 # error, ASan/LSan exit non-zero. Durations and why CI does (not) run it: docs/benchmarks.md §5.
+# Every file compiled on its own, without the unity batches and the precompiled Simbody header
+# of the normal build: a file that does not include what it uses fails here, where a batch or
+# the precompiled header would hide it (docs/benchmarks.md §6). ≈ 11 min on 2 cores.
+BY_FILE_BUILD ?= build-by-file
+build-by-file: deps
+	cmake -S . -B $(BY_FILE_BUILD) -G Ninja -DMSK_UNITY_BUILD=OFF -DMSK_PCH=OFF
+	cmake --build $(BY_FILE_BUILD) --target all benchmarks
+
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
 sanitize: deps
