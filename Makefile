@@ -201,7 +201,7 @@ reference-trials: build
 # error, ASan/LSan exit non-zero. Durations and why CI does (not) run it: docs/benchmarks.md §5.
 # Every file compiled on its own, without the unity batches and the precompiled Simbody header
 # of the normal build: a file that does not include what it uses fails here, where a batch or
-# the precompiled header would hide it (docs/benchmarks.md §6). ≈ 11 min on 2 cores.
+# the precompiled header would hide it (docs/benchmarks.md §6). ≈ 10 min on 2 cores.
 BY_FILE_BUILD ?= build-by-file
 build-by-file: deps
 	cmake -S . -B $(BY_FILE_BUILD) -G Ninja -DMSK_UNITY_BUILD=OFF -DMSK_PCH=OFF
