@@ -77,7 +77,7 @@ add_custom_target(msk_git_describe
 # (docs/benchmarks.md §6). -DMSK_UNITY_BUILD=OFF compiles file by file, which is also how to
 # check that every file includes what it uses.
 option(MSK_UNITY_BUILD "Compile each target's sources in unity batches" ON)
-set(MSK_UNITY_BATCH 8 CACHE STRING "Source files per unity batch")
+set(MSK_UNITY_BATCH 16 CACHE STRING "Source files per unity batch")
 function(msk_unity tgt)
   if(MSK_UNITY_BUILD)
     set_target_properties(${tgt} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${MSK_UNITY_BATCH})

@@ -36,7 +36,6 @@ SimTK::MassProperties HandWithPeg(const BodySpec& hand, const PegSpec& peg, cons
   return SimTK::MassProperties(m, c, SimTK::Inertia(I));
 }
 
-Eigen::Vector3d ToEigen(const Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
 // Read access to a SimTK::Vector through its contiguous storage when it has
 // one: Vector::operator[] is an out-of-line, range-checked call (Debian's

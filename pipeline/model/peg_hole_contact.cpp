@@ -1,11 +1,11 @@
 #include "pipeline/model/peg_hole_contact.h"
+#include "pipeline/model/spec_to_simbody.h"
 
 #include <algorithm>
 
 namespace msk {
 namespace {
 
-Eigen::Vector3d ToEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 SimTK::Vec3 ToSimTK(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
 
 }  // namespace

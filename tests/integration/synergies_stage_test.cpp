@@ -130,13 +130,13 @@ TEST(SynergiesStage, SameSeedSameBytesAtOneAndTwoThreads) {
   for (const auto& [path, d] : a.datasets()) EXPECT_EQ(d.f64, b.find(path)->f64) << path;
 }
 
-struct BadCase {
+struct BadSynergiesCase {
   std::string name;
   std::function<std::vector<std::string>(const testing::TempDir&)> args;
   std::string message;
 };
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
-class SynergiesStageRejects : public ::testing::TestWithParam<BadCase> {};
+void PrintTo(const BadSynergiesCase& c, std::ostream* os) { *os << c.name; }
+class SynergiesStageRejects : public ::testing::TestWithParam<BadSynergiesCase> {};
 
 TEST_P(SynergiesStageRejects, Exit2NoOutput) {
   testing::TempDir dir;
@@ -162,7 +162,7 @@ std::string WriteMatrix(const testing::TempDir& dir, const Eigen::MatrixXd& m) {
   return dir / "emg.h5:/emg/envelopes";
 }
 
-const BadCase kBad[] = {
+const BadSynergiesCase kBad[] = {
     {"MissingMovements", [](const testing::TempDir& d) -> std::vector<std::string> {
        return {"--experiment", kCi, "--in", d / "activations.h5"}; }, "a movements.h5"},
     {"WrongKind", [](const testing::TempDir& d) -> std::vector<std::string> {

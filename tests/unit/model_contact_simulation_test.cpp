@@ -33,7 +33,7 @@ TEST(ContactSimulation, SettlesIntoAnalyticThreePointState) {
     for (int axis = 0; axis < 2; ++axis) {
       for (double sign : {1.0, -1.0}) {
         const double tx = axis == 0 ? sign * tilt : 0, ty = axis == 1 ? sign * tilt : 0;
-        SCOPED_TRACE(testing::Message() << "theta_x " << tx << " theta_y " << ty);
+        SCOPED_TRACE(::testing::Message() << "theta_x " << tx << " theta_y " << ty);
         const ContactCheckResult r = RunContactCheck(g, p, Tilted(tx, ty));
         ASSERT_TRUE(r.analytic.exists);
         EXPECT_TRUE(r.at_rest) << r.outcome.message;
