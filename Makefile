@@ -17,10 +17,10 @@ OUT        ?= out
 MODEL      ?= datasets/models/arm16.json
 EXPERIMENT ?= datasets/experiments/paper.json
 THREADS    ?= $(shell nproc)
-# Compile jobs: one per core. Ninja's own default is cores + 2 (3 on 2 cores); the third
-# compile time-shares the cores and costs more CPU than it hides (a clean build 15 % slower
-# on this 2-core VM, docs/benchmarks.md §6.1).
-JOBS       ?= $(or $(CMAKE_BUILD_PARALLEL_LEVEL),$(shell nproc))
+# Compile jobs of every `cmake --build` below: one per core unless set. Ninja's own default
+# is cores + 2 (3 on 2 cores); the third compile time-shares the cores and costs more CPU
+# than it hides (a clean build 10-18 % slower on this 2-core VM, docs/benchmarks.md §6.1).
+export CMAKE_BUILD_PARALLEL_LEVEL ?= $(shell nproc)
 BIN        := $(BUILD)/bin
 SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PACKAGES   := $(shell grep -v '^\s*\#' debian-packages.txt | grep -v '^\s*$$')
@@ -54,7 +54,7 @@ $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja
 
 build: deps $(BUILD)/build.ninja
-	cmake --build $(BUILD) --parallel $(JOBS)
+	cmake --build $(BUILD)
 
 # Tests are labelled unit / integration / regression (ctest -L).
 test: build
@@ -68,7 +68,7 @@ test-unit test-integration test-regression: build
 # all of them; ninja leaves an unchanged binary's mtime alone, so artefacts are not needlessly
 # redone). Here they are only made when missing, so a warm run checks no binary twice.
 $(BIN)/msk-%: | $(BUILD)/build.ninja
-	@cmake --build $(BUILD) --parallel $(JOBS) --target msk-$* > /dev/null
+	@cmake --build $(BUILD) --target msk-$* > /dev/null
 
 # Section stamps: out/.config/<stage>.json holds the canonical JSON of the experiment sections
 # the stage reads and is rewritten only when that content changes, so a stage re-runs only when
@@ -209,7 +209,7 @@ reference-trials: build
 BY_FILE_BUILD ?= build-by-file
 build-by-file: deps
 	cmake -S . -B $(BY_FILE_BUILD) -G Ninja -DMSK_UNITY_BUILD=OFF -DMSK_PCH=OFF
-	cmake --build $(BY_FILE_BUILD) --parallel $(JOBS) --target all benchmarks
+	cmake --build $(BY_FILE_BUILD) --target all benchmarks
 
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
@@ -217,13 +217,13 @@ sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Sanitize \
 	  -DCMAKE_CXX_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" -DCMAKE_C_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" \
 	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
-	cmake --build $(SANITIZE_BUILD) --parallel $(JOBS)
+	cmake --build $(SANITIZE_BUILD)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j 2 --timeout 3600
 
 # Benchmarks (Google Benchmark binaries in $(BUILD)/bench, plus scripts).
 bench: build
-	cmake --build $(BUILD) --parallel $(JOBS) --target benchmarks
+	cmake --build $(BUILD) --target benchmarks
 	@for b in $(BUILD)/bench/*_bench; do [ -x $$b ] && { echo "== $$b"; $$b --benchmark_min_time=0.5 || exit 1; }; done; true
 	@for s in bench/*.sh; do [ -x $$s ] && { echo "== $$s"; BUILD=$(BUILD) $$s || exit 1; }; done; true
 

@@ -36,7 +36,6 @@ SimTK::MassProperties HandWithPeg(const BodySpec& hand, const PegSpec& peg, cons
   return SimTK::MassProperties(m, c, SimTK::Inertia(I));
 }
 
-
 // Read access to a SimTK::Vector through its contiguous storage when it has
 // one: Vector::operator[] is an out-of-line, range-checked call (Debian's
 // Simbody is built without NDEBUG), ~100 of them per evaluation here.

@@ -1,14 +1,10 @@
 #include "pipeline/model/peg_hole_contact.h"
-#include "pipeline/model/spec_to_simbody.h"
 
 #include <algorithm>
 
+#include "pipeline/model/spec_to_simbody.h"
+
 namespace msk {
-namespace {
-
-SimTK::Vec3 ToSimTK(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
-
-}  // namespace
 
 PegHoleContact::PegHoleContact(const SimTK::MobilizedBody& peg_body,
                                const SimTK::Transform& X_BP, const SimTK::Transform& X_GH,
@@ -47,7 +43,7 @@ void PegHoleContact::realizePosition(const SimTK::State& state) const {
   set.contacts = FindPegHoleContacts(geometry_, params_, R_HP, p_H);
   const SimTK::Transform& X_GB = body_.getBodyTransform(state);
   set.stations_B.clear();
-  for (const ContactPoint& c : set.contacts) set.stations_B.push_back(~X_GB * (X_GH_ * ToSimTK(c.point)));
+  for (const ContactPoint& c : set.contacts) set.stations_B.push_back(~X_GB * (X_GH_ * ToVec3(c.point)));
 }
 
 const PegHoleContact::ContactSet& PegHoleContact::Contacts(const SimTK::State& state) const {
@@ -67,7 +63,7 @@ void PegHoleContact::calcForce(const SimTK::State& state,
   for (size_t i = 0; i < set.contacts.size(); ++i) {
     ContactPoint c = set.contacts[i];
     AddForce(state, set.stations_B[i], &c);
-    const SimTK::Vec3 f_G = X_GH_.R() * ToSimTK(c.force);
+    const SimTK::Vec3 f_G = X_GH_.R() * ToVec3(c.force);
     body_.applyForceToBodyPoint(state, set.stations_B[i], f_G, body_forces);
   }
 }

@@ -1,6 +1,6 @@
 // The model spec's plain arrays (model_spec.h) as Simbody types: one conversion
-// for the arm, the wrist, the muscle paths and the tests; and a Simbody vector back
-// as Eigen, the type of the kinematics and the contact.
+// for the arm, the wrist, the muscle paths and the tests; and Simbody's Vec3 to and from
+// Eigen, the type of the kinematics and the contact.
 #pragma once
 
 #include "pipeline/model/simbody_guard.h"
@@ -23,6 +23,7 @@ inline SimTK::Rotation ToRotation(const Mat3d& m) {
 // p_parent = rotation · p_child + origin (FrameTransform's convention).
 inline SimTK::Transform ToTransform(const FrameTransform& f) { return SimTK::Transform(ToRotation(f.rotation), ToVec3(f.origin)); }
 
+inline SimTK::Vec3 ToVec3(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
 inline Eigen::Vector3d ToEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
 }  // namespace msk
